@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(shaker VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# -ffp-contract=off: results must not depend on whether the compiler fuses a*b+c.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+option(SHAKER_RENDER "Build the VTK render plugin" ON)
+option(SHAKER_TESTS "Build the tests" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+
+configure_file(include/shaker/version.hpp.in ${CMAKE_BINARY_DIR}/generated/shaker/version.hpp @ONLY)
+
+add_subdirectory(src/theory)
+add_subdirectory(src)
+if(SHAKER_RENDER)
+  add_subdirectory(render)
+endif()
+if(SHAKER_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+add_subdirectory(bench)

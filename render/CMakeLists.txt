@@ -1,0 +1,1 @@
+# Owned by the render plugin (issue 5). Placeholder until it lands.

@@ -1,0 +1,1 @@
+# placeholder: engine sources are added here as they land

@@ -1,0 +1,5 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/theory/CMakeLists.txt)
+  add_subdirectory(theory)
+endif()
