@@ -1,3 +1,17 @@
-# Owned by the theory module (issue 4). Placeholder until it lands.
-add_library(shaker_theory INTERFACE)
-target_include_directories(shaker_theory INTERFACE ${PROJECT_SOURCE_DIR}/include)
+# Kinetic-theory module (issue 4). No dependency on the engine.
+add_library(shaker_theory STATIC
+  hard_sphere_fluid.cpp
+  enskog_transport.cpp
+  energy_balance.cpp
+  scaling_laws.cpp
+  root_finding.cpp
+)
+target_include_directories(shaker_theory PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(shaker_theory PRIVATE fmt::fmt)
+
+# The `shaker theory` subcommand and its value-list parser; the engine's main links this.
+add_library(shaker_theory_cli STATIC
+  theory_command.cpp
+  value_lists.cpp
+)
+target_link_libraries(shaker_theory_cli PUBLIC shaker_theory CLI11::CLI11 PRIVATE fmt::fmt)

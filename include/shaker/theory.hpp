@@ -1,0 +1,109 @@
+#pragma once
+// Kinetic theory of the saw-tooth shaker (SPEC section 5, issue 4).
+// No dependency on the engine: everything here is a function of (rho, eps, lambda, N).
+//
+// Units: m = sigma = omega = 1, so v_w = 4 lambda and E* = E. "Hard-sphere units" (a dagger
+// in the paper) are m = sigma = kT = 1. See docs/theory.md for the derivations and conventions.
+#include <functional>
+#include <limits>
+#include <string>
+#include <string_view>
+
+namespace shaker::theory {
+
+inline constexpr double NaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---- hard-sphere fluid at equilibrium (hard_sphere_fluid.cpp), all in hard-sphere units ----
+double packing_fraction(double rho);      // y = pi rho / 6
+double carnahan_starling_Z(double rho);   // Z = pV/NkT = (1 + y + y^2 - y^3)/(1 - y)^3
+double contact_value(double rho);         // g(sigma) = (1 - y/2)/(1 - y)^3
+double phi_P(double rho);                 // 3 (Z - 1)/sqrt(pi): pair collisions per sphere per unit time
+double phi_W(double rho);                 // rho Z/(2 sqrt(pi)): wall collisions per unit area per unit time
+double pressure_dagger(double rho);       // p sigma^3/kT = rho Z
+
+// Entropy per sphere in units of k. Convention: ideal part = Sackur-Tetrode with the thermal
+// wavelength set to sigma, S_id = 5/2 - ln(rho); excess part from Carnahan-Starling,
+// S_ex = -A_ex/NkT = -y (4 - 3y)/(1 - y)^2 (hard spheres have no excess internal energy).
+double ideal_gas_entropy_dagger(double rho);
+double cs_excess_entropy(double rho);
+double entropy_dagger(double rho);        // S_id + S_ex
+
+// ---- transport (enskog_transport.cpp), hard-sphere units (k = 1) ----
+struct Transport {
+  double eta;    // shear viscosity
+  double kappa;  // thermal conductivity
+  double D;      // self-diffusion coefficient
+};
+Transport chapman_enskog_dilute(double rho);  // eta0 = 5/(16 sqrt pi), kappa0 = 75/(64 sqrt pi), D0 = 3/(8 sqrt(pi) rho)
+Transport enskog(double rho);                 // Enskog's dense-gas corrections, b = 4y
+
+// ---- steady-state energy balance (energy_balance.cpp) ----
+enum class Model {
+  Paper,    // equation (11) exactly as printed
+  Balance,  // SPEC's dimensionally consistent balance, depends on N through L
+};
+std::string_view model_name(Model model);   // "paper", "balance"
+
+struct Solution {
+  bool found = false;
+  double E_star = NaN;          // kinetic energy per sphere, E/(m sigma^2 omega^2)
+  double T_star = NaN;          // kT/(m sigma^2 omega^2)
+  std::string message;          // why no root, when found is false
+  double relative_residual = NaN;  // |gain - loss|/max(gain, loss) at the root
+};
+
+// lambda = shaker amplitude in sigma; v_w = 4 lambda. n only used by Balance (L = (n/rho)^(1/3)).
+// Never throws: bad input or no steady state gives found = false and a message.
+//   Paper:   E_star = T_star = the root E of eq (11) (the paper identifies its E with kT).
+//   Balance: T_star = s^2 = kT/m, E_star = 3 T_star / 2.
+Solution solve_energy(Model model, double rho, double eps, double lambda, long n);
+
+// Both sides of each balance, per sphere; the residual functions the tests and solver share.
+struct EnergyRates {
+  double gain;  // energy input from the shaker walls
+  double loss;  // dissipation by inelastic sphere-sphere collisions
+  double relative_residual() const;
+};
+// Equation (11) verbatim at trial energy E (m = 1): gain = LHS, loss = RHS.
+EnergyRates paper_rates(double rho, double eps, double v_w, double E);
+// SPEC's balance at trial s = sqrt(kT/m) in a box of side L: powers per sphere.
+EnergyRates balance_rates(double rho, double eps, double v_w, double L, double s);
+// Flux-weighted net energy per unit (2 m V x contact density) from an on-coming plus an
+// off-going wall: E[w|w|] for w ~ Normal(V, s^2).
+double wall_gain_factor(double V, double s);
+double box_side(double rho, long n);     // (n/rho)^(1/3)
+
+// Closed forms of the balance model (docs/theory.md):
+// small V (V << s) with the exact Z: s^2 = 4 sqrt(2) V^2 Z / (3 L (Z - 1)(1 - eps^2));
+double balance_small_V_kT(double rho, double eps, double lambda, long n);
+// and its dilute limit (Z -> 1, Z - 1 -> 4y): s^2 = 2 sqrt(2) V^2 / (pi rho L (1 - eps^2)).
+double balance_dilute_small_V_kT(double rho, double eps, double lambda, long n);
+// Equation (11) as eps -> 1 (E -> infinity, LHS -> 2 rho Z V^2/sqrt(pi)):
+// E (1 - eps^2) -> 2 rho Z V^2 / (3 (Z - 1)).
+double paper_elastic_limit_E_times_one_minus_eps2(double rho, double lambda);
+
+// ---- scaling laws (13)-(18) (scaling_laws.cpp) ----
+inline constexpr double E_dagger = 1.5;  // kinetic energy per sphere in hard-sphere units
+struct ScalingLaws {
+  double p_star, S_star, kappa_star, D_star, eta_star;
+};
+// Verbatim eqs (14)-(18) with the hard-sphere properties above: p* = p+ E*/E+, S* = S+ E*/E+,
+// kappa* = kappa+ (E*/E+)^(3/2), D* = D+ (E*/E+)^(1/2), eta* = eta+ (E*/E+)^(1/2).
+ScalingLaws scaling_laws(double rho, double E_star);
+
+// ---- root finding (root_finding.cpp) ----
+struct Root {
+  bool found = false;
+  double x = NaN;
+  int evaluations = 0;
+  std::string message;
+};
+// Brent's method on [lo, hi] where f(lo), f(hi) have opposite signs (or one is zero);
+// stops when the bracket is narrower than rel_tol |x|.
+Root brent_root(const std::function<double(double)>& f, double lo, double hi, double rel_tol);
+// For a positive unknown: widens [lo, hi] geometrically until f changes sign (at most to
+// [x_min, x_max]), then calls brent_root.
+Root bracket_and_solve(const std::function<double(double)>& f, double lo, double hi, double rel_tol,
+                       double x_min = 1e-300, double x_max = 1e300);
+
+}  // namespace shaker::theory
