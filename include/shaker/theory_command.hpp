@@ -1,0 +1,40 @@
+#pragma once
+// The `shaker theory` subcommand (issue 4) and the pieces of it that tests exercise directly.
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "shaker/theory.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace shaker {
+// Registers `theory --rho R --eps E --lambda L [--N N] [--model paper|balance|both] [--csv FILE]`.
+// Bad values raise CLI::ValidationError from the parse, so CLI11_PARSE exits non-zero.
+void add_theory_command(CLI::App& app);
+}  // namespace shaker
+
+namespace shaker::theory {
+
+// A value list is comma-separated items, each a number or an inclusive range start:stop:step,
+// e.g. "0.01,0.1:0.9:0.1". Throws std::invalid_argument with a message naming `what`.
+std::vector<double> parse_real_list(std::string_view text, std::string_view what);
+// The same for positive integers (the N list); ranges must have integer start, stop and step.
+std::vector<long> parse_count_list(std::string_view text, std::string_view what);
+
+struct TheoryRequest {
+  std::vector<double> rho, eps, lambda;
+  std::vector<long> n;
+  std::vector<Model> models;
+};
+// Empty when every value is acceptable, otherwise the first problem found.
+std::string check_request(const TheoryRequest& request);
+// Human-readable report of one state point (all lists of length 1).
+void write_report(const TheoryRequest& request, std::ostream& out);
+// One CSV row per (model, N, lambda, eps, rho), rho varying fastest.
+void write_csv(const TheoryRequest& request, std::ostream& out);
+
+}  // namespace shaker::theory

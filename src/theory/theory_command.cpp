@@ -1,0 +1,174 @@
+// `shaker theory`: the kinetic-theory predictions at one state point (a readable report) or on a
+// grid of state points (CSV), so theory curves can be drawn beside simulation results.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include "shaker/theory_command.hpp"
+
+namespace shaker::theory {
+
+namespace {
+struct CommandLine {
+  std::string rho, eps, lambda, n = "500", model = "both", csv_path;
+};
+
+std::vector<Model> parse_models(const std::string& text) {
+  if (text == "paper") return {Model::Paper};
+  if (text == "balance") return {Model::Balance};
+  if (text == "both") return {Model::Paper, Model::Balance};
+  throw std::invalid_argument(fmt::format("--model: '{}' is not one of paper, balance, both", text));
+}
+
+std::string csv_quoted(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : text) quoted += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string number(double value) { return std::isnan(value) ? std::string("nan") : fmt::format("{:.10g}", value); }
+
+std::string_view model_description(Model model) {
+  return model == Model::Paper ? "equation (11) as printed; its E is read both as E and as kT, so E* = T*"
+                               : "flux-weighted wall input per sphere, T* = kT/m, E* = 3 T*/2";
+}
+
+// Writes to a temporary file beside `path`, then renames, so a reader never sees half a table.
+void write_file_atomically(const std::string& path, const TheoryRequest& request) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream file(temporary);
+    if (!file) throw CLI::FileError(fmt::format("--csv: cannot write '{}'", temporary));
+    write_csv(request, file);
+    if (!file.flush()) throw CLI::FileError(fmt::format("--csv: writing '{}' failed", temporary));
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) throw CLI::FileError(fmt::format("--csv: cannot rename to '{}': {}", path, error.message()));
+}
+
+void run(const CommandLine& line) {
+  TheoryRequest request;
+  try {
+    request.rho = parse_real_list(line.rho, "--rho");
+    request.eps = parse_real_list(line.eps, "--eps");
+    request.lambda = parse_real_list(line.lambda, "--lambda");
+    request.n = parse_count_list(line.n, "--N");
+    request.models = parse_models(line.model);
+  } catch (const std::invalid_argument& error) {
+    throw CLI::ValidationError(error.what());
+  }
+  if (const std::string problem = check_request(request); !problem.empty()) throw CLI::ValidationError(problem);
+  const bool single_point =
+      request.rho.size() == 1 && request.eps.size() == 1 && request.lambda.size() == 1 && request.n.size() == 1;
+  if (!line.csv_path.empty())
+    write_file_atomically(line.csv_path, request);
+  else if (single_point)
+    write_report(request, std::cout);
+  else
+    write_csv(request, std::cout);
+}
+}  // namespace
+
+std::string check_request(const TheoryRequest& request) {
+  for (const double rho : request.rho) {
+    if (!(rho > 0.0)) return fmt::format("--rho: {} must be > 0", rho);
+    if (!(packing_fraction(rho) < 1.0))
+      return fmt::format("--rho: {} must be < 6/pi = {:.6f} (packing fraction below 1)", rho, 6.0 / std::numbers::pi);
+  }
+  for (const double eps : request.eps)
+    if (!(eps >= 0.0 && eps <= 1.0)) return fmt::format("--eps: {} must lie in [0, 1]", eps);
+  for (const double lambda : request.lambda)
+    if (!(lambda > 0.0)) return fmt::format("--lambda: {} must be > 0", lambda);
+  for (const long n : request.n)
+    if (n < 1) return fmt::format("--N: {} must be >= 1", n);
+  if (request.rho.empty() || request.eps.empty() || request.lambda.empty() || request.n.empty() ||
+      request.models.empty())
+    return "every list must have at least one value";
+  return {};
+}
+
+void write_report(const TheoryRequest& request, std::ostream& out) {
+  const double rho = request.rho.front(), eps = request.eps.front(), lambda = request.lambda.front();
+  const long n = request.n.front();
+  const Transport hs = enskog(rho);
+  fmt::print(out, "shaker theory: rho = {}, eps = {}, lambda = {} (v_w = {}), N = {} (L = {})\n\n", number(rho),
+             number(eps), number(lambda), number(4.0 * lambda), n, number(box_side(rho, n)));
+  fmt::print(out, "hard-sphere fluid (Carnahan-Starling, Enskog; units m = sigma = kT = 1)\n");
+  fmt::print(out, "  y         = {}\n", number(packing_fraction(rho)));
+  fmt::print(out, "  Z         = {}\n", number(carnahan_starling_Z(rho)));
+  fmt::print(out, "  g(sigma)  = {}\n", number(contact_value(rho)));
+  fmt::print(out, "  Phi_P     = {}   (pair collisions per sphere per unit time)\n", number(phi_P(rho)));
+  fmt::print(out, "  Phi_W     = {}   (wall collisions per unit area per unit time)\n", number(phi_W(rho)));
+  fmt::print(out, "  p+        = {}\n", number(pressure_dagger(rho)));
+  fmt::print(out, "  S+        = {}   (= 5/2 - ln rho + CS excess {})\n", number(entropy_dagger(rho)),
+             number(cs_excess_entropy(rho)));
+  fmt::print(out, "  eta+      = {}\n  kappa+    = {}\n  D+        = {}\n", number(hs.eta), number(hs.kappa),
+             number(hs.D));
+  for (const Model model : request.models) {
+    const Solution solution = solve_energy(model, rho, eps, lambda, n);
+    fmt::print(out, "\nmodel {}: {}\n", model_name(model), model_description(model));
+    if (!solution.found) {
+      fmt::print(out, "  no steady state: {}\n", solution.message);
+      continue;
+    }
+    const ScalingLaws laws = scaling_laws(rho, solution.E_star);
+    fmt::print(out, "  E*        = {}\n  T*        = {}\n", number(solution.E_star), number(solution.T_star));
+    fmt::print(out, "  p*        = {}\n  S*        = {}\n  kappa*    = {}\n  D*        = {}\n  eta*      = {}\n",
+               number(laws.p_star), number(laws.S_star), number(laws.kappa_star), number(laws.D_star),
+               number(laws.eta_star));
+    fmt::print(out, "  residual  = {:.2e}   (|gain - loss|/max at the root)\n", solution.relative_residual);
+  }
+}
+
+void write_csv(const TheoryRequest& request, std::ostream& out) {
+  fmt::print(out,
+             "model,N,lambda,v_w,eps,rho,L,y,Z,g_sigma,Phi_P,Phi_W,found,E_star,T_star,p_star,S_star,kappa_star,"
+             "D_star,eta_star,relative_residual,message\n");
+  for (const Model model : request.models)
+    for (const long n : request.n)
+      for (const double lambda : request.lambda)
+        for (const double eps : request.eps)
+          for (const double rho : request.rho) {
+            const Solution solution = solve_energy(model, rho, eps, lambda, n);
+            const ScalingLaws laws = solution.found ? scaling_laws(rho, solution.E_star)
+                                                    : ScalingLaws{NaN, NaN, NaN, NaN, NaN};
+            fmt::print(out, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", model_name(model), n,
+                       number(lambda), number(4.0 * lambda), number(eps), number(rho), number(box_side(rho, n)),
+                       number(packing_fraction(rho)), number(carnahan_starling_Z(rho)), number(contact_value(rho)),
+                       number(phi_P(rho)), number(phi_W(rho)), solution.found ? 1 : 0, number(solution.E_star),
+                       number(solution.T_star), number(laws.p_star), number(laws.S_star), number(laws.kappa_star),
+                       number(laws.D_star), number(laws.eta_star),
+                       solution.found ? fmt::format("{:.3e}", solution.relative_residual) : std::string("nan"),
+                       csv_quoted(solution.message));
+          }
+}
+
+}  // namespace shaker::theory
+
+namespace shaker {
+
+void add_theory_command(CLI::App& app) {
+  auto line = std::make_shared<theory::CommandLine>();
+  CLI::App* command = app.add_subcommand(
+      "theory", "Kinetic-theory predictions (paper eq. 11 and the balance model, scaling laws 13-18)");
+  const std::string list_help = " (a number, a comma list, or start:stop:step)";
+  command->add_option("--rho", line->rho, "number density N sigma^3/V" + list_help)->required();
+  command->add_option("--eps", line->eps, "sphere-sphere restitution in [0, 1]" + list_help)->required();
+  command->add_option("--lambda", line->lambda, "shaker amplitude in sigma, v_w = 4 lambda" + list_help)->required();
+  command->add_option("--N", line->n, "number of spheres, sets L for the balance model" + list_help)
+      ->capture_default_str();
+  command->add_option("--model", line->model, "paper, balance or both")->capture_default_str();
+  command->add_option("--csv", line->csv_path, "write the CSV table to this file instead of stdout");
+  command->callback([line] { theory::run(*line); });
+}
+
+}  // namespace shaker
