@@ -13,6 +13,7 @@ class App;
 
 namespace shaker {
 // Registers `theory --rho R --eps E --lambda L [--N N] [--model paper|balance|both] [--csv FILE]`.
+// One state point prints a report; lists, or --csv (FILE, or '-' for stdout), give CSV.
 // Bad values raise CLI::ValidationError from the parse, so CLI11_PARSE exits non-zero.
 void add_theory_command(CLI::App& app);
 }  // namespace shaker

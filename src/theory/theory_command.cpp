@@ -69,7 +69,9 @@ void run(const CommandLine& line) {
   if (const std::string problem = check_request(request); !problem.empty()) throw CLI::ValidationError(problem);
   const bool single_point =
       request.rho.size() == 1 && request.eps.size() == 1 && request.lambda.size() == 1 && request.n.size() == 1;
-  if (!line.csv_path.empty())
+  if (line.csv_path == "-")
+    write_csv(request, std::cout);
+  else if (!line.csv_path.empty())
     write_file_atomically(line.csv_path, request);
   else if (single_point)
     write_report(request, std::cout);
@@ -167,7 +169,7 @@ void add_theory_command(CLI::App& app) {
   command->add_option("--N", line->n, "number of spheres, sets L for the balance model" + list_help)
       ->capture_default_str();
   command->add_option("--model", line->model, "paper, balance or both")->capture_default_str();
-  command->add_option("--csv", line->csv_path, "write the CSV table to this file instead of stdout");
+  command->add_option("--csv", line->csv_path, "write the CSV table to this file ('-': stdout, even for one state point)");
   command->callback([line] { theory::run(*line); });
 }
 

@@ -1,5 +1,8 @@
 // The `theory` subcommand through CLI11: validation errors, the single-point report, the CSV.
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -55,6 +58,19 @@ TEST_CASE("theory command: lists give one CSV row per state point and model", "[
   const std::string balance_only = run_command("theory --rho 0.5 --eps 0.9 --lambda 0.5,1 --N 100,500 --model balance");
   CHECK(count_lines(balance_only) == 1 + 4);
   CHECK_THAT(balance_only, !Contains("paper,"));
+  CHECK(count_lines(run_command("theory --rho 0.5 --eps 0.9 --lambda 1 --csv -")) == 1 + 2);
+}
+
+TEST_CASE("theory command: --csv FILE writes the table and leaves no temporary file", "[theory][cli]") {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "shaker_theory_test_table.csv";
+  std::filesystem::remove(path);
+  CHECK(run_command("theory --rho 0.2,0.4 --eps 0.9 --lambda 1 --csv " + path.string()).empty());
+  std::ifstream file(path);
+  const std::string table{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  CHECK(count_lines(table) == 1 + 2 * 2);
+  CHECK_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  std::filesystem::remove(path);
+  CHECK_THROWS_AS(run_command("theory --rho 0.5 --eps 0.9 --lambda 1 --csv /nonexistent-dir/table.csv"), CLI::FileError);
 }
 
 TEST_CASE("theory command: bad values raise a validation error", "[theory][cli]") {
