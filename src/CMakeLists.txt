@@ -1,1 +1,28 @@
-# placeholder: engine sources are added here as they land
+# The engine and its outputs: everything but the command line, so that tests link it too.
+add_library(shaker_core STATIC
+  box_motion.cpp
+  event_loop.cpp
+  initial_state.cpp
+  outputs.cpp
+  h5md_writer.cpp
+  render_sinks.cpp
+  run.cpp
+  scene.cpp
+  statistics.cpp
+)
+target_include_directories(shaker_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shaker_core
+  PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json shaker_theory
+  PRIVATE tomlplusplus::tomlplusplus ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+target_include_directories(shaker_core PRIVATE ${HDF5_INCLUDE_DIRS})
+if(TARGET shaker_render_loader)
+  target_link_libraries(shaker_core PRIVATE shaker_render_loader)
+  target_compile_definitions(shaker_core PRIVATE SHAKER_HAVE_RENDER_LOADER)
+endif()
+
+add_executable(shaker cli/main.cpp cli/report.cpp)
+target_link_libraries(shaker PRIVATE shaker_core shaker_theory_cli CLI11::CLI11)
+# HDF5 1.10 C++ classes rely on implicit copies that g++ 12 flags.
+set_source_files_properties(h5md_writer.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)
+set_target_properties(shaker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

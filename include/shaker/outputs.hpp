@@ -1,0 +1,50 @@
+#pragma once
+// The run folder's files. Every file is written to a temporary name and renamed into place,
+// so a reader never sees half a file and an interrupted run keeps the previous complete one.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "shaker/run.hpp"
+
+namespace shaker {
+
+// Writes text to path atomically (path.tmp, then rename); throws with the path on failure.
+void write_file_atomic(const std::filesystem::path& path, const std::string& text);
+
+// timeseries.csv, one row per sample, streamed to a temporary file during the run.
+class TimeSeriesWriter {
+ public:
+  explicit TimeSeriesWriter(const Scene& scene);
+  void write(const EnergySample& e, const CollisionCounts& counts);
+  void close();  // renames into place
+ private:
+  bool enabled_, rough_;
+  std::filesystem::path path_, tmp_;
+  std::ofstream out_;
+};
+
+// run.h5 in the H5MD 1.1 layout: observables at every sample, particle frames when asked.
+class H5mdWriter : public FrameSink {
+ public:
+  H5mdWriter(const Scene& scene, const RunInfo& info);
+  ~H5mdWriter() override;
+  void begin(const RunInfo& info) override;
+  void write(const Frame& frame) override;  // a particle frame
+  void observe(const EnergySample& e);      // one sample of the observables
+  void end() override;
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Both kinetic-theory models' E* and T* for the scene's parameters (null where they do not apply).
+nlohmann::json theory_predictions(const Scene& scene);
+nlohmann::json summary_json(const RunResult& result);
+// summary.json, cycles.csv, velocity histograms, profiles.
+void write_run_outputs(const RunResult& result);
+
+}  // namespace shaker

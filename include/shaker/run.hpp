@@ -1,0 +1,59 @@
+#pragma once
+// A run: the schedule (equilibrate, then average over whole cycles) around a Simulation, the
+// samplers that feed the statistics, and the frame sinks. Writes the run's folder at the end,
+// also when the run fails or is interrupted, so nothing measured is lost.
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shaker/scene.hpp"
+#include "shaker/statistics.hpp"
+
+namespace shaker {
+
+struct Progress {
+  double cycle = 0, cycles_planned = 0;  // planned: 0 when not known yet
+  const char* phase = "";
+  double collisions_per_second = 0;
+  double energy = 0;                      // E* of the last sample
+  double wall_seconds = 0;
+};
+
+struct RunHooks {
+  std::function<void(const Progress&)> progress;  // called about twice a second
+  std::vector<FrameSink*> extra_sinks;            // e.g. a test's recording sink
+  const std::atomic<bool>* stop = nullptr;        // set (e.g. by SIGINT) to end the run early
+};
+
+// One velocity histogram per axis, normalised to a density, with its moments.
+struct Histogram {
+  double lo = 0, hi = 0;
+  std::vector<std::vector<double>> counts;  // [axis][bin]
+  double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0}, sum4[3] = {0, 0, 0};
+  double outside[3] = {0, 0, 0};
+  double samples = 0;
+};
+
+struct RunResult {
+  Scene scene;
+  std::string status = "ok";        // ok | not steady | interrupted | failed: ...
+  bool steady = false;
+  std::string steady_note;
+  long cycles_total = 0, equilibration_cycles = 0, averaging_cycles = 0;
+  double equilibration_time = -1;   // cycles; -1: not determined
+  std::map<std::string, Estimate> means;  // steady-state means over per-cycle means
+  CollisionCounts counts;           // whole run
+  CollisionCounts counts_averaging; // averaging period only
+  double wall_seconds = 0;
+  double collisions_per_second = 0;
+  Histogram velocity_lab, velocity_box;
+  std::vector<std::vector<double>> profiles;  // [bin][density, Exx, Eyy, Ezz]
+  std::vector<std::map<std::string, double>> cycles;  // per-cycle means
+};
+
+RunResult run_scene(const Scene& scene, const RunHooks& hooks = {});
+
+}  // namespace shaker

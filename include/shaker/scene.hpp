@@ -1,0 +1,104 @@
+#pragma once
+// A scene: everything a run needs, read from TOML and validated key by key. Every key has a
+// spec (type, default, range, meaning) in one table, which also drives --set and docs/scenes.md.
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "shaker/render_plugin.hpp"
+#include "shaker/simulation.hpp"
+
+namespace shaker {
+
+// An error in a scene: names the file, the key and the reason.
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(const std::string& file, const std::string& key, const std::string& reason);
+  std::string file, key, reason;
+};
+
+struct Scene {
+  std::string name;
+  std::filesystem::path source;   // the TOML file
+
+  // [system]
+  long n = 500;
+  double rho = 0.5;
+  Restitution restitution{0.9, -1.0, 1.0, -1.0, 0.4};
+  std::string x_boundary = "walls";   // walls | periodic
+  std::string lateral = "walls";      // walls | periodic
+  WallRule wall_rule = WallRule::Exact;
+  double cell_size = 0;               // 0: automatic
+
+  // [shaker]
+  ShakerLaw law = ShakerLaw::Sawtooth;
+  double lambda = 1.0;
+  std::string lambda_unit = "sigma";  // sigma | box
+  double phase = 0;
+
+  // [initial]
+  std::string placement = "lattice";  // lattice | random
+  double initial_energy = 0;          // E* per sphere; 0: 3/2 v_w^2 (or 3/2 without shaker)
+  std::vector<std::string> components{"x", "y", "z"};
+
+  // [schedule]
+  double equilibration_cycles = -1;   // < 0: automatic
+  double averaging_cycles = 0;
+  double collisions_per_sphere = 0;
+  double target_error = 0;
+  double max_cycles = 1e5;
+  int samples_per_cycle = 20;
+  unsigned long long seed = 1;
+  double equilibration_window = 20;
+  double equilibration_tolerance = 0.03;
+
+  // [output]
+  std::filesystem::path out_dir;      // default out/<name>
+  bool timeseries = true;
+  bool histograms = true;
+  int histogram_bins = 81;
+  bool h5md = true;
+  double trajectory_every = 0;        // cycles; 0: final state only
+  bool profiles = false;
+  int profile_bins = 32;
+
+  // [render]
+  double frames_every = 0;            // cycles; 0: no pictures
+  RenderOptions render;
+
+  // [debug]
+  bool check_overlaps = false;
+
+  // Derived.
+  double box_side() const;            // L = (N / rho)^(1/3)
+  double amplitude() const;           // lambda in sigma
+  bool rough() const { return restitution.beta != -1.0 || restitution.beta_w != -1.0; }
+  SystemConfig system_config() const;
+};
+
+struct KeyDoc {
+  std::string key, type, default_value, range, meaning;
+};
+const std::vector<KeyDoc>& scene_keys();
+
+// A scene file expands to one or more points (a sweep when some keys hold lists).
+struct SweepPoint {
+  std::string label;                                  // e.g. run3, or rho=0.5
+  std::vector<std::pair<std::string, std::string>> varied;  // key, value as written
+  Scene scene;
+};
+
+// Reads and validates; `overrides` are key=value strings (TOML values), applied first.
+std::vector<SweepPoint> load_scene(const std::filesystem::path& file,
+                                   const std::vector<std::string>& overrides = {});
+// A single-point scene; a sweep is an error here.
+Scene load_single_scene(const std::filesystem::path& file,
+                        const std::vector<std::string>& overrides = {});
+// Parses TOML text (for tests); `file` is only used in messages.
+std::vector<SweepPoint> parse_scene(const std::string& toml_text, const std::string& file,
+                                    const std::vector<std::string>& overrides = {});
+
+}  // namespace shaker

@@ -1,0 +1,86 @@
+#pragma once
+// The system a run evolves, seen from outside the event loop: configure, advance to a time,
+// read the state. The event loop itself (src/event_loop.hpp) is a template on the collision
+// rule; make_simulation() picks the instance a scene needs.
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "shaker/box_motion.hpp"
+#include "shaker/collision.hpp"
+#include "shaker/frame.hpp"
+
+namespace shaker {
+
+enum class WallRule { Exact, Paper };
+
+struct SystemConfig {
+  long n = 0;
+  double box_side = 0;         // L
+  Restitution restitution;
+  bool rough = false;          // angular velocities exist
+  bool periodic_x = false;     // fully periodic validation box (needs the shaker law `none`)
+  bool periodic_yz = false;    // lateral boundaries
+  ShakerLaw law = ShakerLaw::Sawtooth;
+  double lambda = 0;
+  double phase = 0;
+  WallRule wall_rule = WallRule::Exact;
+  double cell_size = 0;        // minimum cell side; 0 picks one from the density
+  bool check_overlaps = false; // debug: check every event for overlaps and escapes
+};
+
+// Positions are box-frame coordinates at t = 0, inside [a, L - a] along walled axes.
+struct InitialState {
+  std::vector<Vec3> position, velocity, spin;  // spin empty for smooth spheres
+};
+
+struct CollisionCounts {
+  std::uint64_t pair = 0;
+  std::uint64_t wall_x_low = 0, wall_x_high = 0;  // the moving x-walls at X and X + L
+  std::uint64_t oncoming = 0, offgoing = 0;       // x-wall hits with the wall moving in / out
+  std::uint64_t paper_double = 0;                 // hits treated by the paper's rule (3c)
+  std::uint64_t wall_lateral = 0;                 // y and z walls
+  std::uint64_t cell_crossings = 0;
+  std::uint64_t stale = 0;                        // events found invalid when popped
+  std::uint64_t collisions() const { return pair + wall_x_low + wall_x_high + wall_lateral; }
+  std::uint64_t events() const { return collisions() + cell_crossings + stale; }
+};
+
+// Running sums over all events since the start (or the last reset).
+struct Accumulators {
+  double virial = 0;           // sum over pair collisions of r_12 . J_1 (collision virial)
+  double wall_energy = 0;      // kinetic energy put in by walls (negative: taken out)
+  double pair_energy = 0;      // kinetic energy change in sphere-sphere collisions (<= 0)
+};
+
+class NumericalError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Simulation {
+ public:
+  virtual ~Simulation() = default;
+  virtual const SystemConfig& config() const = 0;
+  virtual const BoxMotion& box() const = 0;
+  // Processes every event before t (absolute cycles, >= time()) and stops at t.
+  virtual void run_until(double t) = 0;
+  virtual double time() const = 0;
+  virtual EnergySample energies() const = 0;
+  virtual Vec3 total_momentum() const = 0;
+  // Lab-frame state at time(); spheres are advanced in the copy, not in the engine.
+  virtual void positions(std::vector<Vec3>& out) const = 0;
+  virtual void velocities(std::vector<Vec3>& out) const = 0;
+  virtual void spins(std::vector<Vec3>& out) const = 0;
+  virtual const CollisionCounts& counts() const = 0;
+  virtual const Accumulators& accumulators() const = 0;
+  // Smallest pair distance / sigma over all pairs (O(N) with the cells); for tests and debug.
+  virtual double min_pair_distance() const = 0;
+  // Changes restitution coefficients from now on (the event queue stays valid).
+  virtual void set_restitution(const Restitution& r) = 0;
+};
+
+std::unique_ptr<Simulation> make_simulation(const SystemConfig& config, const InitialState& state);
+
+}  // namespace shaker

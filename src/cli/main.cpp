@@ -1,0 +1,190 @@
+// shaker: command-line front end. Each subcommand parses its options, builds scenes, runs
+// them, and reports; errors become one clear line on stderr and a non-zero exit.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "report.hpp"
+#include "shaker/outputs.hpp"
+#include "shaker/theory_command.hpp"
+#include "shaker/version.hpp"
+
+namespace {
+
+std::atomic<bool> stop_requested{false};
+void on_signal(int) { stop_requested = true; }
+
+std::string clock_text(double seconds) {
+  const long s = static_cast<long>(seconds);
+  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60) : fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
+// On a terminal, one line rewritten in place; elsewhere nothing.
+std::function<void(const shaker::Progress&)> progress_line() {
+  if (!isatty(fileno(stderr))) return {};
+  return [](const shaker::Progress& p) {
+    std::string left = "?";
+    if (p.cycles_planned > 0 && p.cycle > 0)
+      left = clock_text(p.wall_seconds * (p.cycles_planned - p.cycle) / p.cycle);
+    std::fprintf(stderr, "\r\033[K[%s] cycle %.0f%s | %.3g M collisions/s | E* %.5g | left %s", p.phase, p.cycle,
+                 p.cycles_planned > 0 ? fmt::format("/{:.0f}", p.cycles_planned).c_str() : "",
+                 p.collisions_per_second / 1e6, p.energy, left.c_str());
+    std::fflush(stderr);
+  };
+}
+
+struct RunOptions {
+  std::string scene;
+  std::vector<std::string> sets;
+  std::string out;
+  long long seed = -1;
+  bool check = false;
+};
+
+std::vector<std::string> overrides(const RunOptions& o) {
+  auto sets = o.sets;
+  if (!o.out.empty()) sets.push_back("output.dir=\"" + o.out + "\"");
+  if (o.seed >= 0) sets.push_back(fmt::format("schedule.seed={}", o.seed));
+  if (o.check) sets.push_back("debug.check_overlaps=true");
+  return sets;
+}
+
+void add_run_options(CLI::App* cmd, RunOptions& o) {
+  cmd->add_option("scene", o.scene, "scene file (TOML), e.g. scenes/demo.toml")->required();
+  cmd->add_option("--set", o.sets, "override a scene key, e.g. --set system.rho=0.6 (repeatable)");
+  cmd->add_option("--out", o.out, "output folder (default out/<scene name>)");
+  cmd->add_option("--seed", o.seed, "random seed (overrides schedule.seed)");
+  cmd->add_flag("--check-overlaps", o.check, "check every event for overlaps (slow; for debugging)");
+}
+
+int exit_code(const shaker::RunResult& r) {
+  if (r.status == "interrupted") return 130;
+  if (r.status.rfind("failed", 0) == 0) return 2;
+  return 0;
+}
+
+int run_command(const RunOptions& o) {
+  const shaker::Scene scene = shaker::load_single_scene(o.scene, overrides(o));
+  shaker::RunHooks hooks;
+  hooks.progress = progress_line();
+  hooks.stop = &stop_requested;
+  const shaker::RunResult r = shaker::run_scene(scene, hooks);
+  if (hooks.progress) std::fprintf(stderr, "\r\033[K");
+  std::cout << shaker::run_report(r);
+  return exit_code(r);
+}
+
+int sweep_command(const RunOptions& o, int jobs, const std::string& table) {
+  auto points = shaker::load_scene(o.scene, overrides(o));
+  std::vector<shaker::SweepRow> rows(points.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> finished{0};
+  std::mutex print;
+  std::string first_error;
+  auto worker = [&] {
+    for (std::size_t p; (p = next++) < points.size() && !stop_requested;) {
+      shaker::RunHooks hooks;
+      hooks.stop = &stop_requested;
+      rows[p].label = points[p].label;
+      try {
+        rows[p].result = shaker::run_scene(points[p].scene, hooks);
+      } catch (const std::exception& e) {
+        rows[p].result.scene = points[p].scene;
+        rows[p].result.status = std::string("failed: ") + e.what();
+      }
+      std::lock_guard lock(print);
+      const auto& r = rows[p].result;
+      auto it = r.means.find("E");
+      std::cerr << fmt::format("[{}/{}] {}: {} E* = {} Gamma = {} ({:.1f} s)\n", ++finished, points.size(),
+                               points[p].label, r.status,
+                               r.steady && it != r.means.end() ? shaker::format_estimate(it->second) : "—",
+                               r.steady && r.means.count("Gamma") ? shaker::format_estimate(r.means.at("Gamma")) : "—",
+                               r.wall_seconds);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  const auto base = points.size() > 1 ? points.front().scene.out_dir.parent_path() : points.front().scene.out_dir;
+  const std::string title = fmt::format("{} ({} points)", points.front().scene.name, points.size());
+  const std::string md = shaker::sweep_markdown(rows, title);
+  shaker::write_file_atomic(base / "sweep.csv", shaker::sweep_csv(rows));
+  shaker::write_file_atomic(base / "sweep.md", md);
+  if (!table.empty()) {
+    std::string header = fmt::format(
+        "<!-- written by `shaker sweep {} -j {} --table {}`{}; shaker {} -->\n", o.scene, jobs, table,
+        o.sets.empty() ? "" : " with --set " + fmt::format("{}", fmt::join(o.sets, " --set ")), shaker::version);
+    shaker::write_file_atomic(table, header + md);
+  }
+  std::cout << md << fmt::format("\nwritten: {}, {}{}\n", (base / "sweep.csv").string(), (base / "sweep.md").string(),
+                                 table.empty() ? "" : ", " + table);
+  return stop_requested ? 130 : 0;
+}
+
+void print_keys(bool markdown) {
+  if (markdown) {
+    std::cout << "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
+    for (const auto& k : shaker::scene_keys())
+      std::cout << fmt::format("| `{}` | {} | {} | {} | {} |\n", k.key, k.type, k.default_value, k.range, k.meaning);
+    return;
+  }
+  for (const auto& k : shaker::scene_keys())
+    std::cout << fmt::format("{:<34} {:<18} default {:<16} {}\n", k.key, k.type, k.default_value, k.meaning);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"shaker: exact event-driven simulation of inelastic hard spheres in a saw-tooth shaker"};
+  app.set_version_flag("--version", std::string("shaker ") + shaker::version);
+  app.require_subcommand(1);
+
+  RunOptions run_opts;
+  auto* run = app.add_subcommand("run", "run one scene to a steady state and write its output folder");
+  add_run_options(run, run_opts);
+
+  RunOptions sweep_opts;
+  int jobs = 1;
+  std::string table;
+  auto* sweep = app.add_subcommand("sweep", "run every point of a scene whose keys hold lists; write one combined table");
+  add_run_options(sweep, sweep_opts);
+  sweep->add_option("-j,--jobs", jobs, "points run at once")->check(CLI::Range(1, 256));
+  sweep->add_option("--table", table, "also write the Markdown table to this file (e.g. docs/results/table1.md)");
+
+  bool markdown = false;
+  auto* keys = app.add_subcommand("keys", "list every scene key with its type, default and meaning");
+  keys->add_flag("--markdown", markdown, "as a Markdown table (docs/scenes.md)");
+
+  shaker::add_theory_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    if (*run) return run_command(run_opts);
+    if (*sweep) return sweep_command(sweep_opts, jobs, table);
+    if (*keys) {
+      print_keys(markdown);
+      return 0;
+    }
+  } catch (const shaker::SceneError& e) {
+    std::cerr << "shaker: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "shaker: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,96 @@
+#include "report.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "shaker/outputs.hpp"
+
+namespace shaker {
+
+std::string format_estimate(const Estimate& e) {
+  if (!std::isfinite(e.mean)) return "n/a";
+  if (!(e.error > 0)) return fmt::format("{:.6g}", e.mean);
+  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(e.error))));
+  return fmt::format("{:.{}f} ± {:.{}f}", e.mean, decimals, e.error, decimals);
+}
+
+namespace {
+std::string mean_or_dash(const RunResult& r, const std::string& key) {
+  if (!r.steady) return "—";
+  auto it = r.means.find(key);
+  return it == r.means.end() ? "—" : format_estimate(it->second);
+}
+}  // namespace
+
+std::string run_report(const RunResult& r) {
+  const Scene& s = r.scene;
+  std::string out = fmt::format("{}: N = {}, rho = {}, eps = {}, lambda = {} (L = {:.4g}, v_w = {:.4g})\n", s.name, s.n,
+                                s.rho, s.restitution.eps, s.amplitude(), s.box_side(),
+                                BoxMotion(s.law, s.amplitude(), s.phase).wall_speed());
+  out += fmt::format("status: {}{}\n", r.status, r.steady_note.empty() ? "" : " — " + r.steady_note);
+  out += fmt::format("cycles: {} equilibration + {} averaging", r.equilibration_cycles, r.averaging_cycles);
+  if (r.equilibration_time >= 0) out += fmt::format(" (x-energy fraction settled after {:.0f} cycles)", r.equilibration_time);
+  out += "\n";
+  if (r.steady) {
+    out += "steady-state means over whole cycles (standard errors by blocking):\n";
+    const char* rows[][2] = {{"E*", "E"}, {"T*", "T"}, {"E_xx*", "E_xx"}, {"E_yy*", "E_yy"}, {"E_zz*", "E_zz"},
+                             {"Gamma", "Gamma"}, {"E_rot*", "E_rot"}, {"Gamma_rot", "Gamma_rot"}, {"Z (virial)", "Z_virial"}};
+    for (const auto& row : rows) {
+      auto it = r.means.find(row[1]);
+      if (it == r.means.end()) continue;
+      if (std::string(row[1]) == "E_rot" && !s.rough()) continue;
+      if (std::string(row[1]) == "Z_virial" && s.law != ShakerLaw::None) continue;
+      out += fmt::format("  {:<11} {}\n", row[0], format_estimate(it->second));
+    }
+    const auto th = theory_predictions(s);
+    if (!th.is_null())
+      for (const char* m : {"paper", "balance"})
+        if (!th[m]["E_star"].is_null())
+          out += fmt::format("  theory ({}): E* = {:.6g}, T* = {:.6g}\n", m, th[m]["E_star"].get<double>(),
+                             th[m]["T_star"].get<double>());
+  }
+  const auto& c = r.counts;
+  out += fmt::format("collisions: {} pair, {} x-wall ({} on-coming, {} off-going{}), {} lateral; {:.1f} per sphere while averaging\n",
+                     c.pair, c.wall_x_low + c.wall_x_high, c.oncoming, c.offgoing,
+                     c.paper_double ? fmt::format(", {} by rule 3c", c.paper_double) : "", c.wall_lateral,
+                     2.0 * r.counts_averaging.pair / s.n);
+  out += fmt::format("wall time: {:.2f} s ({:.3g} collisions/s)\n", r.wall_seconds, r.collisions_per_second);
+  out += fmt::format("output: {}\n", s.out_dir.string());
+  return out;
+}
+
+std::string sweep_csv(const std::vector<SweepRow>& rows) {
+  std::string out = "label,N,lambda,rho,eps,E,E_err,T,T_err,E_xx,E_xx_err,E_yy,E_yy_err,E_zz,E_zz_err,Gamma,Gamma_err,"
+                    "pair_collisions,collisions_per_sphere,cycles,wall_seconds,status\n";
+  for (const auto& row : rows) {
+    const RunResult& r = row.result;
+    out += fmt::format("{},{},{},{},{}", row.label, r.scene.n, r.scene.amplitude(), r.scene.rho, r.scene.restitution.eps);
+    for (const char* k : {"E", "T", "E_xx", "E_yy", "E_zz", "Gamma"}) {
+      auto it = r.means.find(k);
+      if (r.steady && it != r.means.end()) out += fmt::format(",{:.10g},{:.3g}", it->second.mean, it->second.error);
+      else out += ",,";
+    }
+    out += fmt::format(",{},{:.1f},{},{:.2f},{}\n", r.counts.pair, 2.0 * r.counts_averaging.pair / r.scene.n,
+                       r.cycles_total, r.wall_seconds, r.status);
+  }
+  return out;
+}
+
+std::string sweep_markdown(const std::vector<SweepRow>& rows, const std::string& title) {
+  std::string out = "# " + title + "\n\n";
+  out += "| run | N | λ | ρ | E* | T* | E_xx* | E_yy* | E_zz* | Γ | collisions (averaging) | per sphere | cycles (eq. + av.) | wall s | status |\n";
+  out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& row : rows) {
+    const RunResult& r = row.result;
+    out += fmt::format("| {} | {} | {:g} | {:g} | {} | {} | {} | {} | {} | {} | {} | {:.0f} | {} + {} | {:.1f} | {} |\n",
+                       row.label, r.scene.n, r.scene.amplitude(), r.scene.rho, mean_or_dash(r, "E"),
+                       mean_or_dash(r, "T"), mean_or_dash(r, "E_xx"), mean_or_dash(r, "E_yy"),
+                       mean_or_dash(r, "E_zz"), mean_or_dash(r, "Gamma"), r.counts_averaging.pair,
+                       2.0 * r.counts_averaging.pair / r.scene.n, r.equilibration_cycles, r.averaging_cycles,
+                       r.wall_seconds, r.status);
+  }
+  return out;
+}
+
+}  // namespace shaker

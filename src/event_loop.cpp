@@ -1,0 +1,439 @@
+#include "event_loop.hpp"
+
+namespace shaker {
+
+template <class Rule>
+EventLoop<Rule>::EventLoop(const SystemConfig& config, const InitialState& state)
+    : config_(config),
+      box_(config.law, config.lambda, config.phase),
+      L_(config.box_side),
+      periodic_{config.periodic_x, config.periodic_yz, config.periodic_yz} {
+  rule_.r = config.restitution;
+  if (config.periodic_x && box_.moves())
+    throw std::invalid_argument("a periodic x axis needs a box that does not move");
+  const std::size_t n = state.position.size();
+  spheres_.resize(n);
+  const double X0 = box_.X(0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    Sphere& s = spheres_[i];
+    s.r = state.position[i];
+    s.r.x() += X0;
+    s.t = 0;
+    s.v = state.velocity[i];
+    s.count = 0;
+  }
+  if constexpr (Rule::has_spin) {
+    spin_ = state.spin;
+    spin_.resize(n, Vec3::Zero());
+  }
+  if (config.wall_rule == WallRule::Paper) last_offgoing_.assign(n, 0);
+  events_.assign(n, Event{});
+  build_cells();
+  queue_.reset(n);
+  queue_.build(std::vector<double>(n, kInf));
+  for (std::uint32_t i = 0; i < n; ++i) predict(i);
+}
+
+template <class Rule>
+void EventLoop<Rule>::build_cells() {
+  const double n = static_cast<double>(spheres_.size());
+  const double rho = n / (L_ * L_ * L_);
+  // About one sphere per cell at low density keeps crossings rare; never below sigma.
+  const double wanted = config_.cell_size > 0 ? config_.cell_size : std::max(1.0, std::cbrt(0.5 / rho));
+  for (int d = 0; d < 3; ++d) {
+    int count = std::max(1, static_cast<int>(std::floor(L_ / wanted)));
+    if (periodic_[d]) {
+      // Neighbour images are found through the 27 surrounding cells: they must be distinct.
+      count = std::max(count, 3);
+      if (L_ / count < 1.0)
+        throw std::invalid_argument(fmt::format(
+            "a periodic axis needs a box side of at least 3 sigma (L = {:.6g})", L_));
+    }
+    // Keep the grid bounded for very dilute systems.
+    count = std::min(count, 1 << 10);
+    nc_[d] = count;
+    cell_side_[d] = L_ / count;
+  }
+  const std::size_t cells = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
+  head_.assign(cells, -1);
+  next_.assign(spheres_.size(), -1);
+  prev_.assign(spheres_.size(), -1);
+  const double X = box_.X(now_);
+  for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
+    Vec3 p = spheres_[i].r;
+    p.x() -= X;
+    link(i, cell_of(p));
+  }
+}
+
+template <class Rule>
+int EventLoop<Rule>::cell_of(const Vec3& p) const {
+  std::array<int, 3> c;
+  for (int d = 0; d < 3; ++d) {
+    double x = p[d];
+    if (periodic_[d]) x -= L_ * std::floor(x / L_);
+    c[d] = std::clamp(static_cast<int>(std::floor(x / cell_side_[d])), 0, nc_[d] - 1);
+  }
+  return cell_index(c);
+}
+
+template <class Rule>
+void EventLoop<Rule>::link(std::uint32_t i, int cell) {
+  spheres_[i].cell = cell;
+  prev_[i] = -1;
+  next_[i] = head_[cell];
+  if (head_[cell] >= 0) prev_[head_[cell]] = static_cast<std::int32_t>(i);
+  head_[cell] = static_cast<std::int32_t>(i);
+}
+
+template <class Rule>
+void EventLoop<Rule>::unlink(std::uint32_t i) {
+  const int cell = spheres_[i].cell;
+  if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
+  else head_[cell] = next_[i];
+  if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+}
+
+// Calls f(j, shift) for every sphere j in the 27 cells around `cell`; shift is the periodic
+// image offset to add to j's position.
+template <class Rule>
+template <class F>
+void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
+  const auto c = cell_coords(cell);
+  for (int dx = -1; dx <= 1; ++dx) {
+    int cx = c[0] + dx;
+    double sx = 0;
+    if (cx < 0 || cx >= nc_[0]) {
+      if (!periodic_[0]) continue;
+      sx = cx < 0 ? -L_ : L_;
+      cx = cx < 0 ? nc_[0] - 1 : 0;
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      int cy = c[1] + dy;
+      double sy = 0;
+      if (cy < 0 || cy >= nc_[1]) {
+        if (!periodic_[1]) continue;
+        sy = cy < 0 ? -L_ : L_;
+        cy = cy < 0 ? nc_[1] - 1 : 0;
+      }
+      for (int dz = -1; dz <= 1; ++dz) {
+        int cz = c[2] + dz;
+        double sz = 0;
+        if (cz < 0 || cz >= nc_[2]) {
+          if (!periodic_[2]) continue;
+          sz = cz < 0 ? -L_ : L_;
+          cz = cz < 0 ? nc_[2] - 1 : 0;
+        }
+        const Vec3 shift(sx, sy, sz);
+        for (int j = head_[(cx * nc_[1] + cy) * nc_[2] + cz]; j >= 0; j = next_[j]) f(j, shift);
+      }
+    }
+  }
+}
+
+// Contact time of a (at now_) and b (at its own time, imaged by shift); infinity if they
+// are receding or miss. The form c / (-b + sqrt(disc)) avoids cancellation.
+template <class Rule>
+double EventLoop<Rule>::pair_time(const Sphere& a, const Sphere& b, const Vec3& shift) const {
+  const Vec3 dr = a.r - (b.r + b.v * (now_ - b.t) + shift);
+  const Vec3 dv = a.v - b.v;
+  const double bb = dr.dot(dv);
+  if (bb >= 0) return kInf;
+  const double c = dr.squaredNorm() - 1.0;
+  if (c <= 0) return now_;  // touching (round-off) and approaching: collide now
+  const double disc = bb * bb - dv.squaredNorm() * c;
+  if (disc <= 0) return kInf;
+  return now_ + c / (-bb + std::sqrt(disc));
+}
+
+template <class Rule>
+void EventLoop<Rule>::predict(std::uint32_t i) {
+  const Sphere& s = spheres_[i];
+  Event best;
+  double t_best = kInf;
+  const auto c = cell_coords(s.cell);
+  const double X = box_.X(now_);
+  for (int d = 0; d < 3; ++d) {
+    double lo = c[d] * cell_side_[d], hi = lo + cell_side_[d];
+    const bool wall_lo = !periodic_[d] && c[d] == 0;
+    const bool wall_hi = !periodic_[d] && c[d] == nc_[d] - 1;
+    if (wall_lo) lo = kRadius;
+    if (wall_hi) hi = L_ - kRadius;
+    const Exit e = d == 0 ? box_.first_exit(s.r.x() - X, s.v.x(), now_, lo, hi)
+                          : linear_exit(s.r[d], s.v[d], now_, lo, hi);
+    if (e.time < t_best) {
+      t_best = e.time;
+      best.kind = (e.side < 0 ? wall_lo : wall_hi) ? kWall : kCell;
+      best.dim = static_cast<std::int8_t>(d);
+      best.side = static_cast<std::int8_t>(e.side);
+    }
+  }
+  for_each_neighbour(s.cell, [&](int j, const Vec3& shift) {
+    if (static_cast<std::uint32_t>(j) == i) return;
+    const double t = pair_time(s, spheres_[j], shift);
+    if (t < t_best) {
+      t_best = t;
+      best.kind = kPair;
+      best.partner = j;
+      best.partner_count = spheres_[j].count;
+    }
+  });
+  events_[i] = best;
+  queue_.update(i, t_best);
+}
+
+// The event loop: take the earliest event, check it is still valid, carry it out, and
+// re-predict the spheres it changed.
+template <class Rule>
+void EventLoop<Rule>::run_until(double t_abs) {
+  const double t_end = t_abs - static_cast<double>(origin_);
+  while (queue_.top_time() < t_end) {
+    const std::uint32_t i = queue_.top();
+    now_ = std::max(now_, queue_.top_time());
+    const Event e = events_[i];
+    switch (e.kind) {
+      case kPair:
+        if (spheres_[e.partner].count != e.partner_count) {
+          ++counts_.stale;
+          predict(i);
+        } else {
+          collide_pair(i, e);
+        }
+        break;
+      case kWall: collide_wall(i, e); break;
+      case kCell: cross_cell(i, e); break;
+      case kNone: predict(i); break;
+    }
+    // Inelastic collapse: events pile up at one instant.
+    if (now_ > stall_time_ + 1e-12) {
+      stall_time_ = now_;
+      stall_events_ = 0;
+    } else if (++stall_events_ > 10'000'000) {
+      throw NumericalError(fmt::format(
+          "inelastic collapse at t = {:.12g}: sphere {} and its neighbours collided 10^7 times "
+          "in less than 1e-12 cycles; lower the density, raise eps, or set system.tc",
+          time(), i));
+    }
+  }
+  now_ = std::max(now_, t_end);
+  if (now_ > kRebaseAfter) rebase();
+}
+
+template <class Rule>
+void EventLoop<Rule>::collide_pair(std::uint32_t i, const Event& e) {
+  const std::uint32_t j = static_cast<std::uint32_t>(e.partner);
+  Sphere& a = spheres_[i];
+  Sphere& b = spheres_[j];
+  advance(a);
+  advance(b);
+  const Vec3 dr = minimum_image(a.r - b.r);
+  const Vec3 n = dr.normalized();
+  double before = a.v.squaredNorm() + b.v.squaredNorm();
+  Vec3 J;
+  if constexpr (Rule::has_spin) {
+    const double Iq = rule_.r.q * 0.25;
+    before += Iq * (spin_[i].squaredNorm() + spin_[j].squaredNorm());
+    J = rule_.pair(a.v, spin_[i], b.v, spin_[j], n, rule_.r.eps);
+    sums_.pair_energy += 0.5 * (a.v.squaredNorm() + b.v.squaredNorm() +
+                                Iq * (spin_[i].squaredNorm() + spin_[j].squaredNorm()) - before);
+  } else {
+    J = rule_.pair(a.v, b.v, n, rule_.r.eps);
+    sums_.pair_energy += 0.5 * (a.v.squaredNorm() + b.v.squaredNorm() - before);
+  }
+  sums_.virial += J.dot(dr);
+  ++a.count;
+  ++b.count;
+  ++counts_.pair;
+  if (!last_offgoing_.empty()) last_offgoing_[i] = last_offgoing_[j] = 0;
+  predict(i);
+  predict(j);
+  if (config_.check_overlaps) {
+    check_sphere(i);
+    check_sphere(j);
+  }
+}
+
+template <class Rule>
+void EventLoop<Rule>::collide_wall(std::uint32_t i, const Event& e) {
+  Sphere& s = spheres_[i];
+  advance(s);
+  Vec3 n = Vec3::Zero();
+  n[e.dim] = e.side < 0 ? 1.0 : -1.0;        // inward normal
+  const Vec3 W(box_.V(now_), 0.0, 0.0);       // every wall moves with the box along x
+  if ((s.v - W).dot(n) < 0) {                 // approaching (not at a turning-point graze)
+    const double before = s.v.squaredNorm() + (Rule::has_spin ? 0.25 * rule_.r.q * spin_[i].squaredNorm() : 0.0);
+    const bool x_wall = e.dim == 0;
+    const bool oncoming = x_wall && W.dot(n) > 0;
+    bool done = false;
+    if (x_wall && !last_offgoing_.empty()) {
+      // Paper's rule (3c) for a sphere struck again by the wall that last hit it off-going.
+      if (oncoming && last_offgoing_[i] == e.side) {
+        const double eps_w = rule_.r.eps_w;
+        const double vx = eps_w * s.v.x() + (1.0 + eps_w) * W.x();
+        if ((vx - W.x()) * n.x() > 0) {
+          s.v.x() = vx;
+          ++counts_.paper_double;
+          done = true;
+        }
+      }
+      last_offgoing_[i] = (!done && !oncoming && W.dot(n) < 0) ? e.side : 0;
+    }
+    if (!done) {
+      if constexpr (Rule::has_spin) rule_.wall(s.v, spin_[i], n, W, rule_.r.eps_w);
+      else rule_.wall(s.v, n, W, rule_.r.eps_w);
+    }
+    if (x_wall) {
+      ++(e.side < 0 ? counts_.wall_x_low : counts_.wall_x_high);
+      if (oncoming) ++counts_.oncoming;
+      else if (W.dot(n) < 0) ++counts_.offgoing;
+    } else {
+      ++counts_.wall_lateral;
+      if (!last_offgoing_.empty()) last_offgoing_[i] = 0;
+    }
+    const double after = s.v.squaredNorm() + (Rule::has_spin ? 0.25 * rule_.r.q * spin_[i].squaredNorm() : 0.0);
+    sums_.wall_energy += 0.5 * (after - before);
+    ++s.count;
+  }
+  predict(i);
+  if (config_.check_overlaps) check_sphere(i);
+}
+
+template <class Rule>
+void EventLoop<Rule>::cross_cell(std::uint32_t i, const Event& e) {
+  Sphere& s = spheres_[i];
+  advance(s);
+  auto c = cell_coords(s.cell);
+  c[e.dim] += e.side;
+  if (c[e.dim] < 0) {
+    c[e.dim] = nc_[e.dim] - 1;
+    s.r[e.dim] += L_;
+  } else if (c[e.dim] >= nc_[e.dim]) {
+    c[e.dim] = 0;
+    s.r[e.dim] -= L_;
+  }
+  unlink(i);
+  link(i, cell_index(c));
+  ++counts_.cell_crossings;
+  predict(i);
+}
+
+template <class Rule>
+Vec3 EventLoop<Rule>::minimum_image(Vec3 d) const {
+  for (int k = 0; k < 3; ++k)
+    if (periodic_[k]) d[k] -= L_ * std::round(d[k] / L_);
+  return d;
+}
+
+template <class Rule>
+void EventLoop<Rule>::check_sphere(std::uint32_t i) const {
+  const Sphere& s = spheres_[i];
+  const double X = box_.X(now_);
+  const double tol = 1e-9;
+  for (int d = 0; d < 3; ++d) {
+    if (periodic_[d]) continue;
+    const double x = s.r[d] - (d == 0 ? X : 0.0);
+    if (x < kRadius - tol || x > L_ - kRadius + tol)
+      throw NumericalError(fmt::format("sphere {} left the box along axis {} at t = {:.12g} "
+                                       "(box-frame coordinate {:.15g}, L = {:.15g})",
+                                       i, d, time(), x, L_));
+  }
+  for_each_neighbour(s.cell, [&](int j, const Vec3& shift) {
+    if (static_cast<std::uint32_t>(j) == i) return;
+    const Sphere& b = spheres_[j];
+    const double dist = (s.r - (b.r + b.v * (now_ - b.t) + shift)).norm();
+    if (dist < 1.0 - tol)
+      throw NumericalError(fmt::format("spheres {} and {} overlap at t = {:.12g}: distance {:.15g} sigma",
+                                       i, j, time(), dist));
+  });
+}
+
+template <class Rule>
+double EventLoop<Rule>::min_pair_distance() const {
+  double best = kInf;
+  for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
+    const Sphere& s = spheres_[i];
+    const Vec3 ri = s.r + s.v * (now_ - s.t);
+    for_each_neighbour(s.cell, [&](int j, const Vec3& shift) {
+      if (static_cast<std::uint32_t>(j) <= i) return;
+      const Sphere& b = spheres_[j];
+      best = std::min(best, (ri - (b.r + b.v * (now_ - b.t) + shift)).norm());
+    });
+  }
+  return best;
+}
+
+// Removes whole cycles from every time (the shaker has period 1, so nothing physical changes)
+// and re-predicts every event from the synchronised state.
+template <class Rule>
+void EventLoop<Rule>::rebase() {
+  const double shift = std::floor(now_);
+  for (Sphere& s : spheres_) {
+    advance(s);
+    s.t = now_ - shift;
+  }
+  now_ -= shift;
+  stall_time_ -= shift;
+  origin_ += static_cast<long>(shift);
+  for (std::uint32_t i = 0; i < spheres_.size(); ++i) predict(i);
+}
+
+template <class Rule>
+EnergySample EventLoop<Rule>::energies() const {
+  EnergySample e;
+  e.time = time();
+  e.box_x = box_.X(now_);
+  e.box_v = box_.V(now_);
+  Vec3 sum = Vec3::Zero(), sum2 = Vec3::Zero();
+  for (const Sphere& s : spheres_) {
+    sum += s.v;
+    sum2 += s.v.cwiseProduct(s.v);
+  }
+  const double n = static_cast<double>(spheres_.size());
+  e.lab = 0.5 * sum2 / n;
+  const Vec3 mean = sum / n;
+  e.com = e.lab - 0.5 * mean.cwiseProduct(mean);
+  e.box = e.lab;
+  e.box.x() += 0.5 * (e.box_v * e.box_v - 2.0 * e.box_v * mean.x());
+  if constexpr (Rule::has_spin) {
+    Vec3 w2 = Vec3::Zero();
+    for (const Vec3& w : spin_) w2 += w.cwiseProduct(w);
+    e.rot = 0.5 * rule_.r.q * 0.25 * w2 / n;
+  }
+  return e;
+}
+
+template <class Rule>
+Vec3 EventLoop<Rule>::total_momentum() const {
+  Vec3 p = Vec3::Zero();
+  for (const Sphere& s : spheres_) p += s.v;
+  return p;
+}
+
+template <class Rule>
+void EventLoop<Rule>::positions(std::vector<Vec3>& out) const {
+  out.resize(spheres_.size());
+  for (std::size_t i = 0; i < spheres_.size(); ++i)
+    out[i] = spheres_[i].r + spheres_[i].v * (now_ - spheres_[i].t);
+}
+
+template <class Rule>
+void EventLoop<Rule>::velocities(std::vector<Vec3>& out) const {
+  out.resize(spheres_.size());
+  for (std::size_t i = 0; i < spheres_.size(); ++i) out[i] = spheres_[i].v;
+}
+
+template <class Rule>
+void EventLoop<Rule>::spins(std::vector<Vec3>& out) const {
+  if constexpr (Rule::has_spin) out = spin_;
+  else out.clear();
+}
+
+std::unique_ptr<Simulation> make_simulation(const SystemConfig& config, const InitialState& state) {
+  if (config.rough) return std::make_unique<EventLoop<RoughRule>>(config, state);
+  return std::make_unique<EventLoop<SmoothRule>>(config, state);
+}
+
+template class EventLoop<SmoothRule>;
+template class EventLoop<RoughRule>;
+
+}  // namespace shaker

@@ -1,0 +1,110 @@
+#pragma once
+// The exact event-driven engine. Each sphere keeps its own time (it is moved only when an
+// event involves it) and one predicted event: a pair contact, a wall contact or a cell
+// crossing. Pair events carry the partner's collision count at prediction time, so an event
+// made stale by a later collision of the partner is recognised when it comes up, and then
+// simply re-predicted. Cells are fixed in the box frame; along x the box moves, so crossings
+// and wall contacts are solved exactly across the shaker's turning points (BoxMotion).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "shaker/event_queue.hpp"
+#include "shaker/simulation.hpp"
+
+namespace shaker {
+
+template <class Rule>
+class EventLoop final : public Simulation {
+ public:
+  EventLoop(const SystemConfig& config, const InitialState& state);
+
+  const SystemConfig& config() const override { return config_; }
+  const BoxMotion& box() const override { return box_; }
+  void run_until(double t) override;
+  double time() const override { return static_cast<double>(origin_) + now_; }
+  EnergySample energies() const override;
+  Vec3 total_momentum() const override;
+  void positions(std::vector<Vec3>& out) const override;
+  void velocities(std::vector<Vec3>& out) const override;
+  void spins(std::vector<Vec3>& out) const override;
+  const CollisionCounts& counts() const override { return counts_; }
+  const Accumulators& accumulators() const override { return sums_; }
+  double min_pair_distance() const override;
+  void set_restitution(const Restitution& r) override { rule_.r = r; }
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr double kRadius = 0.5;
+  // Time is rebased by whole cycles (the shaker's period) once it passes this, so that
+  // event times keep ~1e-14 absolute precision however long the run.
+  static constexpr double kRebaseAfter = 64.0;
+
+  struct Sphere {  // one cache line
+    Vec3 r;              // lab-frame position at time t
+    double t;            // the sphere's own time
+    Vec3 v;              // lab-frame velocity
+    std::uint32_t count; // velocity changes so far (invalidates partners' predictions)
+    std::int32_t cell;
+  };
+  enum Kind : std::uint8_t { kNone, kPair, kWall, kCell };
+  struct Event {
+    std::int32_t partner = -1;
+    std::uint32_t partner_count = 0;
+    Kind kind = kNone;
+    std::int8_t dim = 0, side = 0;
+  };
+
+  // Geometry and cells.
+  void build_cells();
+  std::array<int, 3> cell_coords(int cell) const {
+    return {cell / (nc_[1] * nc_[2]), (cell / nc_[2]) % nc_[1], cell % nc_[2]};
+  }
+  int cell_index(const std::array<int, 3>& c) const { return (c[0] * nc_[1] + c[1]) * nc_[2] + c[2]; }
+  int cell_of(const Vec3& box_position) const;
+  void link(std::uint32_t i, int cell);
+  void unlink(std::uint32_t i);
+  template <class F> void for_each_neighbour(int cell, F&& f) const;
+
+  // Events.
+  void advance(Sphere& s) const {
+    s.r += s.v * (now_ - s.t);
+    s.t = now_;
+  }
+  double pair_time(const Sphere& a, const Sphere& b, const Vec3& shift) const;
+  void predict(std::uint32_t i);
+  void collide_pair(std::uint32_t i, const Event& e);
+  void collide_wall(std::uint32_t i, const Event& e);
+  void cross_cell(std::uint32_t i, const Event& e);
+  void check_sphere(std::uint32_t i) const;
+  void rebase();
+  Vec3 minimum_image(Vec3 d) const;
+
+  SystemConfig config_;
+  BoxMotion box_;
+  Rule rule_;
+  double L_;
+  bool periodic_[3];
+  std::vector<Sphere> spheres_;
+  std::vector<Vec3> spin_;               // angular velocities, rough spheres only
+  std::vector<Event> events_;
+  std::vector<std::int8_t> last_offgoing_;  // paper wall rule: x-wall side of the last hit if off-going
+  EventQueue queue_;
+  int nc_[3];
+  double cell_side_[3];
+  std::vector<std::int32_t> head_, next_, prev_;
+  double now_ = 0;
+  long origin_ = 0;  // whole cycles removed from every time by rebase()
+  CollisionCounts counts_;
+  Accumulators sums_;
+  double stall_time_ = -1;
+  std::uint64_t stall_events_ = 0;
+};
+
+}  // namespace shaker

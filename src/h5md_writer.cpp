@@ -1,0 +1,194 @@
+// run.h5 in the H5MD 1.1 layout (https://www.nongnu.org/h5md/): particles/all holds box,
+// position (box frame, inside the H5MD box [0, L]^3), velocity (lab frame) and, for rough
+// spheres, the custom element angular_velocity; observables holds the sampled energies and
+// the box displacement, so lab-frame x = position x + observables/box_x at the same time.
+#include <H5Cpp.h>
+
+#include <fmt/format.h>
+
+#include "shaker/outputs.hpp"
+#include "shaker/version.hpp"
+
+namespace shaker {
+
+namespace {
+
+// A time-dependent H5MD element: step, time and value datasets, each extended by one row.
+class Element {
+ public:
+  Element(H5::Group& parent, const std::string& name, std::vector<hsize_t> shape) : shape_(std::move(shape)) {
+    group_ = parent.createGroup(name);
+    step_ = extendible(group_, "step", H5::PredType::NATIVE_INT64, {});
+    time_ = extendible(group_, "time", H5::PredType::NATIVE_DOUBLE, {});
+    value_ = extendible(group_, "value", H5::PredType::NATIVE_DOUBLE, shape_);
+  }
+  void append(long step, double time, const double* values) {
+    append_row(step_, H5::PredType::NATIVE_INT64, {}, &step);
+    append_row(time_, H5::PredType::NATIVE_DOUBLE, {}, &time);
+    append_row(value_, H5::PredType::NATIVE_DOUBLE, shape_, values);
+    ++rows_;
+  }
+
+ private:
+  static H5::DataSet extendible(H5::Group& g, const std::string& name, const H5::PredType& type,
+                                const std::vector<hsize_t>& shape) {
+    std::vector<hsize_t> dims{0}, max{H5S_UNLIMITED}, chunk{64};
+    hsize_t row = 1;
+    for (hsize_t s : shape) {
+      dims.push_back(s);
+      max.push_back(s);
+      row *= s;
+    }
+    // Chunks of about 64 KiB.
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(1024, 8192 / std::max<hsize_t>(1, row)));
+    for (hsize_t s : shape) chunk.push_back(s);
+    H5::DSetCreatPropList props;
+    props.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    H5::DataSpace space(static_cast<int>(dims.size()), dims.data(), max.data());
+    return g.createDataSet(name, type, space, props);
+  }
+  void append_row(H5::DataSet& ds, const H5::PredType& type, const std::vector<hsize_t>& shape, const void* data) {
+    std::vector<hsize_t> dims{rows_ + 1}, offset{rows_}, count{1};
+    for (hsize_t s : shape) {
+      dims.push_back(s);
+      offset.push_back(0);
+      count.push_back(s);
+    }
+    ds.extend(dims.data());
+    H5::DataSpace file_space = ds.getSpace();
+    file_space.selectHyperslab(H5S_SELECT_SET, count.data(), offset.data());
+    H5::DataSpace mem_space(static_cast<int>(count.size()), count.data());
+    ds.write(data, type, mem_space, file_space);
+  }
+
+  std::vector<hsize_t> shape_;
+  H5::Group group_;
+  H5::DataSet step_, time_, value_;
+  hsize_t rows_ = 0;
+};
+
+void string_attribute(H5::H5Object& obj, const std::string& name, const std::string& value) {
+  H5::StrType type(H5::PredType::C_S1, value.size() + 1);
+  obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR)).write(type, value.c_str());
+}
+
+}  // namespace
+
+struct H5mdWriter::Impl {
+  std::filesystem::path path, tmp;
+  H5::H5File file;
+  std::unique_ptr<Element> position, velocity, spin, lab, box, com, rot, box_x;
+  H5::Group particles, observables;
+  long n = 0, samples = 0, frames = 0;
+  int samples_per_cycle = 1;
+  bool rough = false;
+  std::vector<double> buffer;
+};
+
+H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::make_unique<Impl>()) {
+  auto& m = *impl_;
+  m.path = scene.out_dir / "run.h5";
+  m.tmp = scene.out_dir / "run.h5.tmp";
+  m.n = info.n;
+  m.rough = info.rough;
+  m.samples_per_cycle = scene.samples_per_cycle;
+  H5::Exception::dontPrint();
+  try {
+    m.file = H5::H5File(m.tmp.string(), H5F_ACC_TRUNC);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("cannot create '{}': {}", m.tmp.string(), e.getDetailMsg()));
+  }
+  H5::Group h5md = m.file.createGroup("h5md");
+  const int version_numbers[2] = {1, 1};
+  hsize_t two = 2;
+  h5md.createAttribute("version", H5::PredType::NATIVE_INT, H5::DataSpace(1, &two))
+      .write(H5::PredType::NATIVE_INT, version_numbers);
+  H5::Group author = h5md.createGroup("author");
+  string_attribute(author, "name", "shaker user");
+  H5::Group creator = h5md.createGroup("creator");
+  string_attribute(creator, "name", "shaker");
+  string_attribute(creator, "version", version);
+
+  m.particles = m.file.createGroup("particles");
+  H5::Group all = m.particles.createGroup("all");
+  H5::Group box = all.createGroup("box");
+  const int dim = 3;
+  box.createAttribute("dimension", H5::PredType::NATIVE_INT, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_INT, &dim);
+  // H5MD's boundary attribute: a string per axis.
+  const char* boundary[3] = {info.periodic_x ? "periodic" : "none", info.periodic_yz ? "periodic" : "none",
+                             info.periodic_yz ? "periodic" : "none"};
+  H5::StrType vlen(H5::PredType::C_S1, H5T_VARIABLE);
+  hsize_t three = 3;
+  box.createAttribute("boundary", vlen, H5::DataSpace(1, &three)).write(vlen, boundary);
+  const double edges[3] = {info.box_side, info.box_side, info.box_side};
+  box.createDataSet("edges", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &three)).write(edges, H5::PredType::NATIVE_DOUBLE);
+  const std::vector<hsize_t> per_particle{static_cast<hsize_t>(m.n), 3};
+  m.position = std::make_unique<Element>(all, "position", per_particle);
+  m.velocity = std::make_unique<Element>(all, "velocity", per_particle);
+  if (m.rough) m.spin = std::make_unique<Element>(all, "angular_velocity", per_particle);
+
+  m.observables = m.file.createGroup("observables");
+  m.lab = std::make_unique<Element>(m.observables, "kinetic_energy_lab", std::vector<hsize_t>{3});
+  m.box = std::make_unique<Element>(m.observables, "kinetic_energy_box", std::vector<hsize_t>{3});
+  m.com = std::make_unique<Element>(m.observables, "kinetic_energy_com", std::vector<hsize_t>{3});
+  if (m.rough) m.rot = std::make_unique<Element>(m.observables, "rotational_energy", std::vector<hsize_t>{3});
+  m.box_x = std::make_unique<Element>(m.observables, "box_x", std::vector<hsize_t>{});
+
+  H5::Group params = m.file.createGroup("parameters");
+  for (auto [name, value] : {std::pair{"N", static_cast<double>(scene.n)}, std::pair{"rho", scene.rho},
+                             std::pair{"L", info.box_side}, std::pair{"lambda", info.lambda},
+                             std::pair{"eps", scene.restitution.eps}, std::pair{"eps_w", scene.restitution.eps_w},
+                             std::pair{"beta", scene.restitution.beta}, std::pair{"beta_w", scene.restitution.beta_w},
+                             std::pair{"q", scene.restitution.q}, std::pair{"phase", scene.phase}})
+    params.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_DOUBLE, &value);
+  string_attribute(params, "scene", scene.source.string());
+}
+
+H5mdWriter::~H5mdWriter() = default;
+
+void H5mdWriter::begin(const RunInfo&) {}
+
+void H5mdWriter::write(const Frame& f) {
+  auto& m = *impl_;
+  m.buffer.resize(3 * m.n);
+  for (long i = 0; i < m.n; ++i) {
+    m.buffer[3 * i] = f.position[i].x() - f.energy.box_x;
+    m.buffer[3 * i + 1] = f.position[i].y();
+    m.buffer[3 * i + 2] = f.position[i].z();
+  }
+  const long step = static_cast<long>(std::llround(f.time * m.samples_per_cycle));
+  m.position->append(step, f.time, m.buffer.data());
+  m.velocity->append(step, f.time, f.velocity.front().data());
+  if (m.spin && !f.angular_velocity.empty()) m.spin->append(step, f.time, f.angular_velocity.front().data());
+  ++m.frames;
+}
+
+void H5mdWriter::observe(const EnergySample& e) {
+  auto& m = *impl_;
+  const long step = m.samples++;
+  m.lab->append(step, e.time, e.lab.data());
+  m.box->append(step, e.time, e.box.data());
+  m.com->append(step, e.time, e.com.data());
+  if (m.rot) m.rot->append(step, e.time, e.rot.data());
+  m.box_x->append(step, e.time, &e.box_x);
+}
+
+void H5mdWriter::end() {
+  auto& m = *impl_;
+  m.position.reset();
+  m.velocity.reset();
+  m.spin.reset();
+  m.lab.reset();
+  m.box.reset();
+  m.com.reset();
+  m.rot.reset();
+  m.box_x.reset();
+  m.particles.close();
+  m.observables.close();
+  m.file.close();
+  std::error_code ec;
+  std::filesystem::rename(m.tmp, m.path, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot rename '{}': {}", m.tmp.string(), ec.message()));
+}
+
+}  // namespace shaker

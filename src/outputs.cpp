@@ -1,0 +1,185 @@
+#include "shaker/outputs.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "shaker/theory.hpp"
+#include "shaker/version.hpp"
+
+namespace shaker {
+
+void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
+  const auto tmp = std::filesystem::path(path.string() + ".tmp");
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(fmt::format("cannot write '{}' (disk full or folder not writable?)", tmp.string()));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp.string(), path.string(), ec.message()));
+}
+
+// ---------------------------------------------------------------- timeseries.csv
+
+TimeSeriesWriter::TimeSeriesWriter(const Scene& scene)
+    : enabled_(scene.timeseries), rough_(scene.rough()), path_(scene.out_dir / "timeseries.csv"),
+      tmp_(scene.out_dir / "timeseries.csv.tmp") {
+  if (!enabled_) return;
+  out_.open(tmp_);
+  if (!out_) throw std::runtime_error(fmt::format("cannot write '{}'", tmp_.string()));
+  out_ << "time,box_x,box_v,E,E_xx,E_yy,E_zz,E_box_xx,E_com_xx,Gamma";
+  if (rough_) out_ << ",E_rx,E_ry,E_rz";
+  out_ << ",pair_collisions,wall_collisions\n";
+  out_.precision(10);
+}
+
+void TimeSeriesWriter::write(const EnergySample& e, const CollisionCounts& c) {
+  if (!enabled_) return;
+  out_ << e.time << ',' << e.box_x << ',' << e.box_v << ',' << e.total() << ',' << e.lab.x() << ','
+       << e.lab.y() << ',' << e.lab.z() << ',' << e.box.x() << ',' << e.com.x() << ',' << e.gamma();
+  if (rough_) out_ << ',' << e.rot.x() << ',' << e.rot.y() << ',' << e.rot.z();
+  out_ << ',' << c.pair << ',' << (c.wall_x_low + c.wall_x_high + c.wall_lateral) << '\n';
+}
+
+void TimeSeriesWriter::close() {
+  if (!enabled_ || !out_.is_open()) return;
+  out_.close();
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot rename '{}': {}", tmp_.string(), ec.message()));
+}
+
+// ---------------------------------------------------------------- summary.json and tables
+
+namespace {
+
+nlohmann::json estimate_json(const Estimate& e) {
+  return {{"mean", e.mean}, {"error", e.error}, {"cycles", e.count}};
+}
+
+nlohmann::json counts_json(const CollisionCounts& c) {
+  return {{"pair", c.pair},           {"wall_x_low", c.wall_x_low}, {"wall_x_high", c.wall_x_high},
+          {"oncoming", c.oncoming},   {"offgoing", c.offgoing},     {"paper_double", c.paper_double},
+          {"wall_lateral", c.wall_lateral}, {"cell_crossings", c.cell_crossings}, {"stale_events", c.stale}};
+}
+
+std::string histogram_csv(const Histogram& h, double vw_note) {
+  (void)vw_note;
+  std::ostringstream os;
+  os.precision(10);
+  const int bins = static_cast<int>(h.counts[0].size());
+  const double width = (h.hi - h.lo) / bins;
+  double mean[3], var[3];
+  for (int d = 0; d < 3; ++d) {
+    mean[d] = h.sum[d] / h.samples;
+    var[d] = h.sum2[d] / h.samples - mean[d] * mean[d];
+  }
+  os << "# velocity densities per axis beside the Maxwell-Boltzmann density of the same mean and variance\n";
+  for (int d = 0; d < 3; ++d) {
+    const double m4 = h.sum4[d] / h.samples;
+    const double m2 = h.sum2[d] / h.samples;
+    // Excess kurtosis about zero-mean; the mean is ~0 for y, z and for x in a symmetric box.
+    const double kurt = m4 / (m2 * m2) - 3.0;
+    os << fmt::format("# axis {}: mean {:.6g}, variance {:.6g}, excess kurtosis {:.4f}, outside range {}\n",
+                      "xyz"[d], mean[d], var[d], kurt, h.outside[d]);
+  }
+  os << "v,p_x,p_y,p_z,mb_x,mb_y,mb_z\n";
+  for (int b = 0; b < bins; ++b) {
+    const double v = h.lo + (b + 0.5) * width;
+    os << v;
+    for (int d = 0; d < 3; ++d) os << ',' << h.counts[d][b] / (h.samples * width);
+    for (int d = 0; d < 3; ++d)
+      os << ',' << std::exp(-(v - mean[d]) * (v - mean[d]) / (2 * var[d])) / std::sqrt(2 * std::numbers::pi * var[d]);
+    os << '\n';
+  }
+  return os.str();
+}
+
+}  // namespace
+
+nlohmann::json theory_predictions(const Scene& s) {
+  // The kinetic theory is that of the saw-tooth shaker with walls.
+  if (s.law != ShakerLaw::Sawtooth || s.x_boundary != "walls" || s.amplitude() <= 0) return nullptr;
+  nlohmann::json j;
+  for (auto [model, name] : {std::pair{theory::Model::Paper, "paper"}, std::pair{theory::Model::Balance, "balance"}}) {
+    const theory::Solution sol = theory::solve_energy(model, s.rho, s.restitution.eps, s.amplitude(), s.n);
+    j[name] = sol.found ? nlohmann::json{{"E_star", sol.E_star}, {"T_star", sol.T_star}}
+                        : nlohmann::json{{"E_star", nullptr}, {"message", sol.message}};
+  }
+  return j;
+}
+
+nlohmann::json summary_json(const RunResult& r) {
+  const Scene& s = r.scene;
+  nlohmann::json j;
+  j["shaker_version"] = version;
+  j["scene"] = {{"name", s.name}, {"file", s.source.string()}};
+  j["parameters"] = {{"N", s.n},          {"rho", s.rho},           {"eps", s.restitution.eps},
+                     {"eps_w", s.restitution.eps_w}, {"beta", s.restitution.beta}, {"beta_w", s.restitution.beta_w},
+                     {"q", s.restitution.q}, {"lambda", s.amplitude()}, {"law", s.law == ShakerLaw::Sawtooth ? "sawtooth" : s.law == ShakerLaw::Sine ? "sine" : "none"},
+                     {"x_boundary", s.x_boundary}, {"lateral", s.lateral},
+                     {"wall_rule", s.wall_rule == WallRule::Paper ? "paper" : "exact"},
+                     {"seed", s.seed}, {"samples_per_cycle", s.samples_per_cycle}};
+  const BoxMotion box(s.law, s.amplitude(), s.phase);
+  j["derived"] = {{"box_side", s.box_side()},
+                  {"packing_fraction", std::numbers::pi * s.rho / 6},
+                  {"wall_speed", box.wall_speed()},
+                  {"path_length", std::cbrt(1.0 / s.rho)},
+                  {"lambda_over_path_length", s.amplitude() * std::cbrt(s.rho)}};
+  j["status"] = r.status;
+  j["steady"] = r.steady;
+  if (!r.steady_note.empty()) j["note"] = r.steady_note;
+  j["cycles"] = {{"total", r.cycles_total}, {"equilibration", r.equilibration_cycles}, {"averaging", r.averaging_cycles}};
+  j["equilibration_time"] = r.equilibration_time >= 0 ? nlohmann::json(r.equilibration_time) : nlohmann::json();
+  nlohmann::json means = nlohmann::json::object();
+  if (r.steady)
+    for (const auto& [name, e] : r.means) means[name] = estimate_json(e);
+  j["means"] = means;
+  j["collisions"] = counts_json(r.counts);
+  j["collisions_averaging"] = counts_json(r.counts_averaging);
+  j["collisions_per_sphere_averaging"] = 2.0 * r.counts_averaging.pair / static_cast<double>(s.n);
+  j["wall_seconds"] = r.wall_seconds;
+  j["collisions_per_second"] = r.collisions_per_second;
+  j["theory"] = theory_predictions(s);
+  return j;
+}
+
+void write_run_outputs(const RunResult& r) {
+  const auto& dir = r.scene.out_dir;
+  write_file_atomic(dir / "summary.json", summary_json(r).dump(2) + "\n");
+  if (!r.cycles.empty()) {
+    std::ostringstream os;
+    os.precision(10);
+    os << "cycle";
+    for (const auto& [name, v] : r.cycles.front()) os << ',' << name;
+    os << '\n';
+    for (std::size_t c = 0; c < r.cycles.size(); ++c) {
+      os << c + 1;
+      for (const auto& [name, v] : r.cycles[c]) os << ',' << v;
+      os << '\n';
+    }
+    write_file_atomic(dir / "cycles.csv", os.str());
+  }
+  if (r.scene.histograms && r.velocity_lab.samples > 0) {
+    write_file_atomic(dir / "velocity_lab.csv", histogram_csv(r.velocity_lab, 0));
+    write_file_atomic(dir / "velocity_box.csv", histogram_csv(r.velocity_box, 0));
+  }
+  if (!r.profiles.empty()) {
+    std::ostringstream os;
+    os << "x_box,density,E_xx,E_yy,E_zz\n";
+    const double L = r.scene.box_side();
+    for (std::size_t b = 0; b < r.profiles.size(); ++b) {
+      os << (b + 0.5) * L / r.profiles.size();
+      for (double v : r.profiles[b]) os << ',' << v;
+      os << '\n';
+    }
+    write_file_atomic(dir / "profiles.csv", os.str());
+  }
+}
+
+}  // namespace shaker

@@ -1,0 +1,370 @@
+#include "shaker/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "shaker/initial_state.hpp"
+#include "shaker/outputs.hpp"
+#include "shaker/render_sinks.hpp"
+
+namespace shaker {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Names of the per-cycle quantities, in the order CycleMeans::values() gives them.
+const std::vector<std::string>& cycle_names() {
+  static const std::vector<std::string> names = {
+      "E", "E_trans", "E_xx", "E_yy", "E_zz", "E_box_xx", "E_box_yy", "E_box_zz", "E_com_xx",
+      "E_com_yy", "E_com_zz", "E_rx", "E_ry", "E_rz", "E_rot", "T", "Gamma", "Gamma_rot",
+      "x_fraction", "rot_over_trans", "pair_rate", "wall_rate", "Z_virial", "wall_power", "pair_power"};
+  return names;
+}
+
+struct CycleSums {
+  EnergySample sum;
+  int samples = 0;
+  void add(const EnergySample& e) {
+    sum.lab += e.lab;
+    sum.box += e.box;
+    sum.com += e.com;
+    sum.rot += e.rot;
+    ++samples;
+  }
+};
+
+std::vector<double> cycle_values(const CycleSums& c, const CollisionCounts& dcount, double dvirial,
+                                 double dwall, double dpair, long n) {
+  const double k = 1.0 / c.samples;
+  const Vec3 lab = c.sum.lab * k, box = c.sum.box * k, com = c.sum.com * k, rot = c.sum.rot * k;
+  const double trans = lab.sum(), rotation = rot.sum();
+  const double T_com = 2.0 / 3.0 * com.sum();
+  const double nn = static_cast<double>(n);
+  return {trans + rotation, trans, lab.x(), lab.y(), lab.z(), box.x(), box.y(), box.z(),
+          com.x(), com.y(), com.z(), rot.x(), rot.y(), rot.z(), rotation, 2.0 / 3.0 * trans,
+          1.5 * (lab.y() + lab.z()) / trans,
+          rotation > 0 ? 1.5 * (rot.y() + rot.z()) / rotation : std::nan(""),
+          lab.x() / trans, rotation / trans,
+          2.0 * dcount.pair / nn,
+          static_cast<double>(dcount.wall_x_low + dcount.wall_x_high + dcount.wall_lateral) / nn,
+          T_com > 0 ? 1.0 + dvirial / (3.0 * nn * T_com) : std::nan(""),
+          dwall / nn, dpair / nn};
+}
+
+CollisionCounts minus(const CollisionCounts& a, const CollisionCounts& b) {
+  CollisionCounts d;
+  d.pair = a.pair - b.pair;
+  d.wall_x_low = a.wall_x_low - b.wall_x_low;
+  d.wall_x_high = a.wall_x_high - b.wall_x_high;
+  d.oncoming = a.oncoming - b.oncoming;
+  d.offgoing = a.offgoing - b.offgoing;
+  d.paper_double = a.paper_double - b.paper_double;
+  d.wall_lateral = a.wall_lateral - b.wall_lateral;
+  d.cell_crossings = a.cell_crossings - b.cell_crossings;
+  d.stale = a.stale - b.stale;
+  return d;
+}
+
+void init_histogram(Histogram& h, double half_width, int bins) {
+  h.lo = -half_width;
+  h.hi = half_width;
+  h.counts.assign(3, std::vector<double>(bins, 0.0));
+}
+
+void add_to_histogram(Histogram& h, const std::vector<Vec3>& v, double shift_x) {
+  const int bins = static_cast<int>(h.counts[0].size());
+  const double scale = bins / (h.hi - h.lo);
+  for (const Vec3& u : v)
+    for (int d = 0; d < 3; ++d) {
+      const double x = u[d] - (d == 0 ? shift_x : 0.0);
+      h.sum[d] += x;
+      h.sum2[d] += x * x;
+      h.sum4[d] += x * x * x * x;
+      const int b = static_cast<int>(std::floor((x - h.lo) * scale));
+      if (b >= 0 && b < bins) h.counts[d][b] += 1;
+      else h.outside[d] += 1;
+    }
+  h.samples += static_cast<double>(v.size());
+}
+
+void prepare_out_dir(const Scene& s) {
+  std::error_code ec;
+  std::filesystem::create_directories(s.out_dir, ec);
+  const auto probe = s.out_dir / ".write-test";
+  std::ofstream f(probe);
+  if (ec || !f)
+    throw SceneError(s.source.string(), "output.dir",
+                     fmt::format("cannot write to '{}'{}", s.out_dir.string(), ec ? ": " + ec.message() : ""));
+  f.close();
+  std::filesystem::remove(probe, ec);
+}
+
+}  // namespace
+
+RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
+  prepare_out_dir(scene);
+  RunResult result;
+  result.scene = scene;
+  const auto start = Clock::now();
+
+  auto sim = make_simulation(scene.system_config(), make_initial_state(scene));
+  const long n = scene.n;
+  RunInfo info{scene.name, scene.out_dir, static_cast<int>(n), scene.box_side(), 0.5, scene.amplitude(),
+               scene.restitution.q, scene.rough(), scene.x_boundary == "periodic", scene.lateral == "periodic"};
+
+  // Sinks: the H5MD trajectory (when asked), pictures (when asked), and the caller's.
+  std::vector<std::unique_ptr<FrameSink>> owned;
+  std::vector<FrameSink*> trajectory_sinks, picture_sinks = hooks.extra_sinks;
+  TimeSeriesWriter series(scene);
+  std::unique_ptr<H5mdWriter> h5;
+  if (scene.h5md) {
+    h5 = std::make_unique<H5mdWriter>(scene, info);
+    trajectory_sinks.push_back(h5.get());
+  }
+  if (scene.frames_every > 0) {
+    owned.push_back(make_picture_sink(scene));
+    picture_sinks.push_back(owned.back().get());
+  }
+  for (FrameSink* s : trajectory_sinks) s->begin(info);
+  for (FrameSink* s : picture_sinks) s->begin(info);
+
+  std::vector<Vec3> pos, vel, spin;
+  long frame_index = 0;
+  auto emit = [&](const std::vector<FrameSink*>& sinks, const EnergySample& e) {
+    sim->positions(pos);
+    sim->velocities(vel);
+    sim->spins(spin);
+    Frame f{frame_index++, sim->time(), static_cast<long>(std::floor(sim->time())), e, pos, vel, spin};
+    for (FrameSink* s : sinks) s->write(f);
+  };
+
+  const int spc = scene.samples_per_cycle;
+  const double W = scene.equilibration_window;
+  enum class Phase { Equilibrating, Averaging, Done } phase = Phase::Equilibrating;
+  const bool auto_equilibration = scene.equilibration_cycles < 0;
+  long averaging_start = 0;
+  CollisionCounts counts_at_start;
+  std::vector<std::vector<double>> cycles;  // per-cycle values, all cycles
+  CycleSums current;
+  CollisionCounts counts_prev = sim->counts();
+  Accumulators sums_prev = sim->accumulators();
+  std::vector<std::vector<double>> profile_sums;
+  double profile_samples = 0;
+  auto last_progress = start;
+
+  const EnergySample e0 = sim->energies();
+  series.write(e0, sim->counts());
+  if (h5) h5->observe(e0);
+  if (scene.frames_every > 0) emit(picture_sinks, e0);
+
+  auto column = [&](const char* name) {
+    const auto& names = cycle_names();
+    const std::size_t c = std::find(names.begin(), names.end(), name) - names.begin();
+    std::vector<double> out(cycles.size());
+    for (std::size_t k = 0; k < cycles.size(); ++k) out[k] = cycles[k][c];
+    return out;
+  };
+  // Do the last 2W cycles show no drift in E and the x fraction (3 sigma, naive errors)?
+  auto window_steady = [&]() {
+    const std::size_t w = static_cast<std::size_t>(W);
+    for (const char* q : {"E", "x_fraction"}) {
+      const auto v = column(q);
+      const std::span<const double> all(v);
+      const Estimate a = naive_mean(all.subspan(v.size() - 2 * w, w));
+      const Estimate b = naive_mean(all.subspan(v.size() - w, w));
+      if (std::abs(a.mean - b.mean) > 3.0 * std::hypot(a.error, b.error)) return false;
+    }
+    return true;
+  };
+
+  auto begin_averaging = [&](long done, const CollisionCounts& counts_now, const EnergySample& e) {
+    phase = Phase::Averaging;
+    averaging_start = done;
+    counts_at_start = counts_now;
+    // Histogram range: 6 standard deviations of the widest axis, plus the wall speed.
+    const Vec3 var = 2.0 * e.com;
+    const double width = 6.0 * std::sqrt(std::max({var.x(), var.y(), var.z(), 1e-300})) +
+                         4.0 * sim->box().wall_speed();
+    init_histogram(result.velocity_lab, width, scene.histogram_bins);
+    init_histogram(result.velocity_box, width, scene.histogram_bins);
+    if (scene.profiles) profile_sums.assign(scene.profile_bins, std::vector<double>(4, 0.0));
+  };
+  if (!auto_equilibration && scene.equilibration_cycles == 0) begin_averaging(0, sim->counts(), e0);
+
+  long k = 0;  // samples taken
+  double next_frame = scene.frames_every > 0 ? scene.frames_every : INFINITY;
+  double next_traj = scene.trajectory_every > 0 ? 0.0 : INFINITY;
+  try {
+    while (phase != Phase::Done) {
+      if (hooks.stop && hooks.stop->load()) {
+        result.status = "interrupted";
+        break;
+      }
+      const double t_sample = static_cast<double>(k + 1) / spc;
+      const double t_next = std::min({t_sample, next_frame, next_traj});
+      sim->run_until(t_next);
+      const EnergySample e = sim->energies();
+      if (t_next == next_traj) {
+        emit(trajectory_sinks, e);
+        next_traj += scene.trajectory_every;
+      }
+      if (t_next == next_frame) {
+        emit(picture_sinks, e);
+        next_frame += scene.frames_every;
+      }
+      if (t_next != t_sample) continue;
+      ++k;
+      current.add(e);
+      series.write(e, sim->counts());
+      if (h5) h5->observe(e);
+      if (phase == Phase::Averaging) {
+        if (scene.histograms) {
+          sim->velocities(vel);
+          add_to_histogram(result.velocity_lab, vel, 0.0);
+          add_to_histogram(result.velocity_box, vel, e.box_v);
+        }
+        if (scene.profiles) {
+          sim->positions(pos);
+          sim->velocities(vel);
+          const double L = scene.box_side();
+          for (std::size_t i = 0; i < pos.size(); ++i) {
+            double x = pos[i].x() - e.box_x;
+            x -= L * std::floor(x / L);
+            const int b = std::min(scene.profile_bins - 1, static_cast<int>(x / L * scene.profile_bins));
+            profile_sums[b][0] += 1;
+            for (int d = 0; d < 3; ++d) profile_sums[b][1 + d] += 0.5 * vel[i][d] * vel[i][d];
+          }
+          profile_samples += 1;
+        }
+      }
+      if (k % spc != 0) continue;
+
+      // A whole cycle is complete.
+      const CollisionCounts counts_now = sim->counts();
+      const Accumulators sums_now = sim->accumulators();
+      cycles.push_back(cycle_values(current, minus(counts_now, counts_prev), sums_now.virial - sums_prev.virial,
+                                    sums_now.wall_energy - sums_prev.wall_energy,
+                                    sums_now.pair_energy - sums_prev.pair_energy, n));
+      current = {};
+      counts_prev = counts_now;
+      sums_prev = sums_now;
+      const long done = static_cast<long>(cycles.size());
+
+      if (phase == Phase::Equilibrating) {
+        bool start_averaging = false;
+        if (!auto_equilibration) start_averaging = done >= scene.equilibration_cycles;
+        else if (done >= 2 * W && done % static_cast<long>(W) == 0) start_averaging = window_steady();
+        if (!start_averaging && done >= scene.max_cycles) {
+          result.status = "not steady";
+          result.steady_note = fmt::format("E* and the x-energy fraction still drift after {} cycles (schedule.max_cycles)", done);
+          phase = Phase::Done;
+        }
+        if (start_averaging) begin_averaging(done, counts_now, e);
+      } else {
+        const long averaged = done - averaging_start;
+        const double pair_per_sphere = 2.0 * (counts_now.pair - counts_at_start.pair) / static_cast<double>(n);
+        bool finished = false;
+        if (scene.averaging_cycles > 0) finished = averaged >= scene.averaging_cycles;
+        else if (scene.collisions_per_sphere > 0) finished = pair_per_sphere >= scene.collisions_per_sphere;
+        else if (scene.target_error > 0) {
+          if (averaged >= 2 * W && averaged % static_cast<long>(W) == 0) {
+            const auto E = column("E");
+            const Estimate est = blocked_mean(std::span<const double>(E).subspan(averaging_start));
+            finished = est.error < scene.target_error * std::abs(est.mean);
+          }
+        } else {
+          finished = averaged >= 200;
+        }
+        if (!finished && done >= scene.max_cycles && (scene.collisions_per_sphere > 0 || scene.target_error > 0)) {
+          result.steady_note = fmt::format("the averaging target was not reached within schedule.max_cycles = {}", scene.max_cycles);
+          finished = true;
+        }
+        if (finished) phase = Phase::Done;
+      }
+
+      const auto now = Clock::now();
+      if (hooks.progress && now - last_progress > std::chrono::milliseconds(500)) {
+        last_progress = now;
+        const double secs = std::chrono::duration<double>(now - start).count();
+        Progress p;
+        p.cycle = static_cast<double>(done);
+        p.phase = phase == Phase::Equilibrating ? "equilibrating" : "averaging";
+        if (phase == Phase::Averaging && scene.averaging_cycles > 0) p.cycles_planned = averaging_start + scene.averaging_cycles;
+        else if (!auto_equilibration && phase == Phase::Equilibrating && scene.averaging_cycles > 0)
+          p.cycles_planned = scene.equilibration_cycles + scene.averaging_cycles;
+        p.collisions_per_second = counts_now.collisions() / secs;
+        p.energy = e.total();
+        p.wall_seconds = secs;
+        hooks.progress(p);
+      }
+    }
+  } catch (const NumericalError& err) {
+    result.status = std::string("failed: ") + err.what();
+  }
+
+  // Final state into the trajectory, then close every sink.
+  const EnergySample e_end = sim->energies();
+  if (h5) emit({h5.get()}, e_end);
+  for (FrameSink* s : trajectory_sinks) s->end();
+  for (FrameSink* s : picture_sinks) s->end();
+
+  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.counts = sim->counts();
+  result.collisions_per_second = result.counts.collisions() / std::max(result.wall_seconds, 1e-9);
+  result.cycles_total = static_cast<long>(cycles.size());
+  const bool averaged = phase == Phase::Done && result.status == "ok";
+  result.equilibration_cycles = averaged || result.status == "interrupted" ? averaging_start : result.cycles_total;
+  if (averaging_start > 0 || phase != Phase::Equilibrating) {
+    result.averaging_cycles = result.cycles_total - averaging_start;
+    result.counts_averaging = minus(result.counts, counts_at_start);
+  }
+  for (const auto& row : cycles) {
+    std::map<std::string, double> m;
+    for (std::size_t c = 0; c < row.size(); ++c) m[cycle_names()[c]] = row[c];
+    result.cycles.push_back(std::move(m));
+  }
+
+  // Steady-state means over the averaging cycles, and the honesty checks.
+  if (result.averaging_cycles >= 2) {
+    const std::size_t from = static_cast<std::size_t>(averaging_start);
+    for (std::size_t c = 0; c < cycle_names().size(); ++c) {
+      std::vector<double> v;
+      for (std::size_t r = from; r < cycles.size(); ++r) v.push_back(cycles[r][c]);
+      if (std::isnan(v.front())) continue;
+      result.means[cycle_names()[c]] = blocked_mean(v);
+    }
+    const auto E = column("E");
+    const auto fx = column("x_fraction");
+    const std::span<const double> Eav = std::span<const double>(E).subspan(from);
+    result.steady = halves_agree(Eav, 4.0) && halves_agree(std::span<const double>(fx).subspan(from), 4.0);
+    if (!result.steady) {
+      if (result.status == "ok") result.status = "not steady";
+      result.steady_note = fmt::format("the two halves of the averaging period disagree by more than 4 standard errors "
+                                       "(E* {:.6g} then {:.6g}): no steady-state mean is reported",
+                                       naive_mean(Eav.subspan(0, Eav.size() / 2)).mean,
+                                       naive_mean(Eav.subspan(Eav.size() - Eav.size() / 2)).mean);
+    }
+    const std::size_t settle = settle_index(fx, static_cast<std::size_t>(W), result.means["x_fraction"].mean,
+                                            scene.equilibration_tolerance);
+    if (settle < fx.size()) result.equilibration_time = static_cast<double>(settle);
+    if (scene.profiles && profile_samples > 0) {
+      const double bin_volume = scene.box_side() * scene.box_side() * scene.box_side() / scene.profile_bins;
+      for (auto& row : profile_sums) {
+        const double count = row[0];
+        std::vector<double> out{count / profile_samples / bin_volume};
+        for (int d = 0; d < 3; ++d) out.push_back(count > 0 ? row[1 + d] / count : 0.0);
+        result.profiles.push_back(out);
+      }
+    }
+  }
+  series.close();
+  write_run_outputs(result);
+  return result;
+}
+
+}  // namespace shaker
