@@ -1,0 +1,172 @@
+#include "figure_chart.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <vtkAxis.h>
+#include <vtkBrush.h>
+#include <vtkChartLegend.h>
+#include <vtkChartXY.h>
+#include <vtkContextActor.h>
+#include <vtkContextScene.h>
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPen.h>
+#include <vtkPlotPoints.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkTable.h>
+#include <vtkTextProperty.h>
+
+#include "fonts.hpp"
+#include "frame_writers.hpp"
+#include "gl_context.hpp"
+
+namespace shaker::render {
+namespace {
+
+// Tableau's ten categorical colours: distinct, and distinct again in grey print.
+constexpr double palette[10][3] = {
+    {0.122, 0.467, 0.706}, {1.000, 0.498, 0.055}, {0.173, 0.627, 0.173}, {0.839, 0.153, 0.157},
+    {0.580, 0.404, 0.741}, {0.549, 0.337, 0.294}, {0.890, 0.467, 0.761}, {0.498, 0.498, 0.498},
+    {0.737, 0.741, 0.133}, {0.090, 0.745, 0.812}};
+
+vtkSmartPointer<vtkTable> two_columns(const std::string& x_name, const std::string& y_name) {
+  auto table = vtkSmartPointer<vtkTable>::New();
+  for (const auto& name : {x_name, y_name}) {
+    vtkNew<vtkDoubleArray> column;
+    column->SetName(name.c_str());
+    table->AddColumn(column);
+  }
+  return table;
+}
+
+// Error bars as one polyline broken by NaN rows (VTK's line plot skips non-finite points):
+// a vertical bar and two short caps per point.
+vtkSmartPointer<vtkTable> error_bar_table(const Series& series, bool log_x, double cap) {
+  auto table = two_columns("x", series.label + " error");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto* xs = vtkDoubleArray::SafeDownCast(table->GetColumn(0));
+  auto* ys = vtkDoubleArray::SafeDownCast(table->GetColumn(1));
+  auto row = [&](double x, double y) {
+    xs->InsertNextValue(x);
+    ys->InsertNextValue(y);
+  };
+  const std::size_t n = std::min({series.x.size(), series.y.size(), series.yerr.size()});
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = series.x[i], low = series.y[i] - series.yerr[i], high = series.y[i] + series.yerr[i];
+    const double left = log_x ? x / cap : x - cap, right = log_x ? x * cap : x + cap;
+    row(x, low), row(x, high), row(nan, nan);
+    row(left, low), row(right, low), row(nan, nan);
+    row(left, high), row(right, high), row(nan, nan);
+  }
+  return table;
+}
+
+}  // namespace
+
+std::array<double, 3> series_rgb(std::size_t i) {
+  const auto& c = palette[i % 10];
+  return {c[0], c[1], c[2]};
+}
+
+bool render_figure(const ChartSpec& spec, const std::filesystem::path& png, const std::string& gl,
+                   std::string& error) {
+  if (spec.width < 16 || spec.height < 16) {
+    error = "chart size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " is too small";
+    return false;
+  }
+  for (const auto& series : spec.series) {
+    if (series.x.size() != series.y.size() || (!series.yerr.empty() && series.yerr.size() != series.y.size())) {
+      error = "series '" + series.label + "': x, y and yerr must have the same length";
+      return false;
+    }
+  }
+  auto context = make_gl_context(gl, spec.width, spec.height, error);
+  if (!context) return false;
+
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(1, 1, 1);
+  vtkNew<vtkChartXY> chart;
+  vtkNew<vtkContextActor> actor;
+  actor->GetScene()->AddItem(chart);
+  actor->GetScene()->SetRenderer(renderer);
+  renderer->AddActor(actor);
+  context->window()->AddRenderer(renderer);
+
+  chart->SetTitle(spec.title);
+  use_dejavu(chart->GetTitleProperties(), 24);
+  auto* x_axis = chart->GetAxis(vtkAxis::BOTTOM);
+  auto* y_axis = chart->GetAxis(vtkAxis::LEFT);
+  x_axis->SetTitle(spec.x_title);
+  y_axis->SetTitle(spec.y_title);
+  x_axis->SetLogScale(spec.log_x);
+  y_axis->SetLogScale(spec.log_y);
+  for (vtkAxis* axis : {x_axis, y_axis}) {
+    use_dejavu(axis->GetTitleProperties(), 20);
+    use_dejavu(axis->GetLabelProperties(), 17);
+    axis->GetGridPen()->SetColorF(0.88, 0.88, 0.88);
+  }
+  chart->SetShowLegend(true);
+  chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+  chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+  use_dejavu(chart->GetLegend()->GetLabelProperties(), 17);
+  chart->GetLegend()->GetBrush()->SetColorF(1, 1, 1, 0.85);
+
+  // Caps one percent of the x span wide (a factor on a log axis).
+  double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
+  for (const auto& series : spec.series)
+    for (double x : series.x)
+      if (std::isfinite(x) && (!spec.log_x || x > 0)) x_min = std::min(x_min, x), x_max = std::max(x_max, x);
+  const double span = x_max > x_min ? (spec.log_x ? std::log10(x_max / x_min) : x_max - x_min) : 1.0;
+  const double cap = spec.log_x ? std::pow(10.0, 0.006 * span) : 0.006 * span;
+
+  std::vector<vtkSmartPointer<vtkTable>> tables;  // the chart keeps no reference to its data
+  for (std::size_t i = 0; i < spec.series.size(); ++i) {
+    const Series& series = spec.series[i];
+    const auto rgb = series_rgb(i);
+    auto table = two_columns("x", series.label);
+    table->SetNumberOfRows(static_cast<vtkIdType>(series.x.size()));
+    for (std::size_t k = 0; k < series.x.size(); ++k) {
+      table->SetValue(static_cast<vtkIdType>(k), 0, series.x[k]);
+      table->SetValue(static_cast<vtkIdType>(k), 1, series.y[k]);
+    }
+    tables.push_back(table);
+    if (!series.yerr.empty()) {
+      auto bars = error_bar_table(series, spec.log_x, cap);
+      tables.push_back(bars);
+      vtkPlot* plot = chart->AddPlot(vtkChart::LINE);
+      plot->SetInputData(bars, 0, 1);
+      plot->SetColor(rgb[0], rgb[1], rgb[2]);
+      plot->SetWidth(1.5);
+      plot->SetLegendVisibility(false);
+      if (auto* points = vtkPlotPoints::SafeDownCast(plot)) points->SetMarkerStyle(vtkPlotPoints::NONE);
+    }
+    vtkPlot* plot = chart->AddPlot(series.line ? vtkChart::LINE : vtkChart::POINTS);
+    plot->SetInputData(table, 0, 1);
+    plot->SetColor(rgb[0], rgb[1], rgb[2]);
+    plot->SetLabel(series.label);
+    auto* points = vtkPlotPoints::SafeDownCast(plot);
+    if (series.line) {
+      plot->SetWidth(3.0);
+      if (points) points->SetMarkerStyle(vtkPlotPoints::NONE);
+    } else if (points) {
+      points->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+      points->SetMarkerSize(11);
+    }
+  }
+
+  context->window()->Render();
+  try {
+    write_window_png(context->window(), png);
+  } catch (const std::exception& failure) {
+    error = failure.what();
+    context->window()->RemoveRenderer(renderer);
+    return false;
+  }
+  context->window()->RemoveRenderer(renderer);
+  return true;
+}
+
+}  // namespace shaker::render

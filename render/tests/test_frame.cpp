@@ -1,0 +1,223 @@
+// Frames rendered in-process with the EGL backend (DISPLAY unset), read back and checked.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include <vtkColorTransferFunction.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include "colormap.hpp"
+#include "energy_chart.hpp"
+#include "frame_scene.hpp"
+#include "frame_writers.hpp"
+#include "render_sink.hpp"
+#include "synthetic_frames.hpp"
+
+using namespace shaker;
+using namespace shaker::render_test;
+
+namespace {
+
+std::unique_ptr<render::RenderSink> make_sink(const RenderOptions& options) {
+  std::string error;
+  auto sink = render::RenderSink::create(options, error);
+  INFO(error);
+  REQUIRE(sink);
+  return sink;
+}
+
+}  // namespace
+
+TEST_CASE("a frame PNG has the requested size and is not uniform", "[frame]") {
+  const auto out = output_dir("frame_size");
+  for (const auto& [width, height, chart] : {std::tuple{1280, 720, true}, std::tuple{640, 400, false}}) {
+    RenderOptions options;
+    options.width = width;
+    options.height = height;
+    options.chart = chart;
+    options.frames_dir = out / (std::to_string(width) + "x" + std::to_string(height));
+    SyntheticRun synthetic(1000, 12.0, 3.0);
+    auto sink = make_sink(options);
+    CHECK(sink->backend() == "egl");
+    sink->begin(synthetic.run);
+    for (long i = 0; i < 3; ++i) sink->write(synthetic.frame(i, 0.1 * i));
+    sink->end();
+    const auto png = options.frames_dir / "frame_00002.png";
+    REQUIRE(std::filesystem::exists(png));
+    const Image image = read_png(png);
+    CHECK(image.width == width);
+    CHECK(image.height == height);
+    std::set<int> colours;
+    for (int y = 0; y < image.height; y += 3)
+      for (int x = 0; x < image.width; x += 3) {
+        const auto* p = image.at(x, y);
+        colours.insert(p[0] << 16 | p[1] << 8 | p[2]);
+      }
+    CHECK(colours.size() > 200);  // spheres of many energies, walls, text: far from uniform
+  }
+}
+
+TEST_CASE("a sphere of known kinetic energy shows the colour map's colour for it", "[frame]") {
+  const auto out = output_dir("sphere_colour");
+  // One sphere at the centre of a small box, so that it is big on the screen.
+  for (const std::string frame_kind : {"lab", "box"}) {
+    RenderOptions options;
+    options.chart = false;
+    options.energy_frame = frame_kind;
+    options.energy_min = 0.0;
+    options.energy_max = 2.0;
+    options.frames_dir = out / frame_kind;
+    SyntheticRun synthetic(1, 2.0, 0.05);
+    synthetic.velocity[0] = Vec3(0.6, -0.8, 0.7);  // E = 0.745 in the lab
+    synthetic.box_frame_position[0] = Vec3(1.0, 1.0, 1.0);
+    auto sink = make_sink(options);
+    sink->begin(synthetic.run);
+    const double time = 0.125;  // the box moving at +4 lambda, at X = lambda / 2
+    Frame frame = synthetic.frame(0, time);
+    // Keep the sphere at the centre of the view whatever the box does.
+    synthetic.position[0] = Vec3(1.0, 1.0, 1.0);
+    sink->write(frame);
+    sink->end();
+
+    const Vec3 v = synthetic.velocity[0] - Vec3(frame_kind == "box" ? frame.energy.box_v : 0.0, 0, 0);
+    const double energy = 0.5 * v.squaredNorm();
+    std::string error;
+    auto colours = render::make_colormap(options.colormap, options.energy_min, options.energy_max, error);
+    double expected[3];
+    colours->GetColor(energy, expected);
+
+    const Image image = read_png(options.frames_dir / "frame_00000.png");
+    const auto* centre = image.at(image.width / 2, image.height / 2);
+    INFO("frame " << frame_kind << ", energy " << energy << ": pixel " << int(centre[0]) << ","
+                  << int(centre[1]) << "," << int(centre[2]) << " expected " << expected[0] * 255
+                  << "," << expected[1] * 255 << "," << expected[2] * 255);
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(centre[k] - expected[k] * 255) <= 4);
+    // And the sphere is a sphere: darker towards its rim than at its centre.
+    const auto* off_centre = image.at(image.width / 2 + 40, image.height / 2);
+    CHECK(off_centre[0] + off_centre[1] + off_centre[2] < centre[0] + centre[1] + centre[2]);
+  }
+}
+
+TEST_CASE("the x-walls stand at different pixels half a cycle apart", "[frame]") {
+  const auto out = output_dir("walls_move");
+  RenderOptions options;
+  options.width = 800;
+  options.height = 450;
+  options.frames_dir = out;
+  SyntheticRun synthetic(125, 8.0, 4.0);
+  auto sink = make_sink(options);
+  sink->begin(synthetic.run);
+  sink->write(synthetic.frame(0, 0.25));  // X = +lambda
+  sink->write(synthetic.frame(1, 0.75));  // X = -lambda
+  sink->end();
+  const Image right = read_png(out / "frame_00000.png");
+  const Image left = read_png(out / "frame_00001.png");
+  // The opaque outlines of the moving walls have the wall colour exactly.
+  CHECK(count_colour(right, render::moving_wall_rgb, 6) > 200);
+  CHECK(count_colour(left, render::moving_wall_rgb, 6) > 200);
+  const double right_column = mean_column_of_colour(right, render::moving_wall_rgb, 6);
+  const double left_column = mean_column_of_colour(left, render::moving_wall_rgb, 6);
+  INFO("mean wall column at X = +lambda: " << right_column << ", at X = -lambda: " << left_column);
+  CHECK(right_column - left_column > 60);
+}
+
+TEST_CASE("the energy chart beside the box draws each fraction", "[frame]") {
+  const auto out = output_dir("energy_chart");
+  RenderOptions options;
+  options.frames_dir = out;
+  SyntheticRun synthetic(216, 10.0, 2.0);
+  synthetic.run.rough = true;
+  auto sink = make_sink(options);
+  sink->begin(synthetic.run);
+  for (long i = 0; i < 40; ++i) {
+    // Energy drifts from x into y and z, as it does when the shaker feeds x.
+    Frame frame = synthetic.frame(i, 0.05 * i);
+    const double share = 0.8 - 0.012 * i;
+    frame.energy.lab = Vec3(share, (1 - share) * 0.45, (1 - share) * 0.35);
+    frame.energy.rot = Vec3(0.05, 0.05, 0.1) * (1 - share);
+    sink->write(frame);
+  }
+  sink->end();
+  const Image image = read_png(out / "frame_00039.png");
+  for (const auto& rgb : render::fraction_rgb) CHECK(count_colour(image, rgb, 10) > 100);
+}
+
+TEST_CASE("VTK XML frames and a .pvd collection are written", "[frame]") {
+  const auto out = output_dir("vtp");
+  RenderOptions options;
+  options.width = 320;
+  options.height = 200;
+  options.png = false;
+  options.vtp = true;
+  options.frames_dir = out / "frames";
+  SyntheticRun synthetic(27, 5.0, 1.0);
+  auto sink = make_sink(options);
+  sink->begin(synthetic.run);
+  for (long i = 0; i < 3; ++i) sink->write(synthetic.frame(i, 0.2 * i));
+  sink->end();
+  CHECK_FALSE(std::filesystem::exists(out / "frames" / "frame_00000.png"));
+  for (long i = 0; i < 3; ++i) CHECK(std::filesystem::exists(out / "frames" / (render::frame_stem(i) + ".vtp")));
+  std::ifstream pvd(out / "frames.pvd");
+  const std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  CHECK(text.find("file=\"frames/frame_00002.vtp\"") != std::string::npos);
+  CHECK(text.find("timestep=\"0.40000000000000002\"") != std::string::npos);
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName((out / "frames" / "frame_00001.vtp").c_str());
+  reader->Update();
+  CHECK(reader->GetOutput()->GetNumberOfPoints() == 27);
+  CHECK(reader->GetOutput()->GetPointData()->GetArray("kinetic_energy") != nullptr);
+  CHECK(reader->GetOutput()->GetPointData()->GetArray("velocity") != nullptr);
+}
+
+TEST_CASE("the movie exists and has one video frame per rendered frame", "[movie]") {
+  const auto out = output_dir("movie");
+  RenderOptions options;
+  options.width = 480;
+  options.height = 270;
+  options.movie = true;
+  options.fps = 25;
+  SyntheticRun synthetic(64, 6.0, 1.5);
+  synthetic.run.out_dir = out;
+  auto sink = make_sink(options);
+  sink->begin(synthetic.run);
+  const int frames = 12;
+  for (long i = 0; i < frames; ++i) sink->write(synthetic.frame(i, i / 25.0));
+  sink->end();
+  const auto movie = out / "movie.mp4";
+  REQUIRE(std::filesystem::exists(movie));
+  const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                            "stream=nb_read_frames -of csv=p=0 '" + movie.string() + "'";
+  FILE* pipe = popen(probe.c_str(), "r");
+  REQUIRE(pipe);
+  char answer[64] = {};
+  const bool read = fgets(answer, sizeof answer, pipe) != nullptr;
+  pclose(pipe);
+  REQUIRE(read);
+  CHECK(std::stoi(answer) == frames);
+}
+
+TEST_CASE("bad options and missing backends give messages, not aborts", "[frame]") {
+  std::string error;
+  RenderOptions options;
+  options.colormap = "no-such-map";
+  CHECK_FALSE(render::RenderSink::create(options, error));
+  CHECK(error.find("no-such-map") != std::string::npos);
+
+  options = RenderOptions{};
+  options.gl = "x";  // DISPLAY is unset for the tests
+  CHECK_FALSE(render::RenderSink::create(options, error));
+  CHECK(error.find("x: DISPLAY is not set") != std::string::npos);
+
+  options.gl = "osmesa";
+  CHECK_FALSE(render::RenderSink::create(options, error));
+  CHECK(error.find("osmesa:") != std::string::npos);
+
+  options.gl = "auto";  // egl first: works
+  auto sink = render::RenderSink::create(options, error);
+  REQUIRE(sink);
+  CHECK(sink->backend() == "egl");
+}
