@@ -64,6 +64,37 @@ vtkSmartPointer<vtkTable> error_bar_table(const Series& series, bool log_x, doub
   return table;
 }
 
+// Puts the legend in the corner of the plot area that the data leave emptiest.
+void place_legend(vtkChartXY* chart, const ChartSpec& spec) {
+  auto fraction = [](vtkAxis* axis, double value, bool log) {
+    double low = axis->GetMinimum(), high = axis->GetMaximum();
+    if (log) {
+      if (value <= 0) return -1.0;
+      value = std::log10(value);
+      if (!axis->GetLogScaleActive()) low = std::log10(std::max(low, 1e-300)), high = std::log10(std::max(high, 1e-300));
+    }
+    return high > low ? (value - low) / (high - low) : 0.5;
+  };
+  // Corners: 0 top right, 1 top left, 2 bottom right, 3 bottom left; a legend covers about
+  // 40% of the width and 30% of the height.
+  long crowd[4] = {0, 0, 0, 0};
+  for (const auto& series : spec.series) {
+    for (std::size_t i = 0; i < series.x.size(); ++i) {
+      const double fx = fraction(chart->GetAxis(vtkAxis::BOTTOM), series.x[i], spec.log_x);
+      const double fy = fraction(chart->GetAxis(vtkAxis::LEFT), series.y[i], spec.log_y);
+      const bool top = fy > 0.70, bottom = fy < 0.30, right = fx > 0.60, left = fx < 0.40;
+      const long weight = series.line ? 1 : 4;  // hiding a measured point is worse than a curve
+      crowd[0] += (top && right) * weight;
+      crowd[1] += (top && left) * weight;
+      crowd[2] += (bottom && right) * weight;
+      crowd[3] += (bottom && left) * weight;
+    }
+  }
+  const int best = static_cast<int>(std::min_element(crowd, crowd + 4) - crowd);
+  chart->GetLegend()->SetHorizontalAlignment(best % 2 == 0 ? vtkChartLegend::RIGHT : vtkChartLegend::LEFT);
+  chart->GetLegend()->SetVerticalAlignment(best < 2 ? vtkChartLegend::TOP : vtkChartLegend::BOTTOM);
+}
+
 }  // namespace
 
 std::array<double, 3> series_rgb(std::size_t i) {
@@ -157,6 +188,10 @@ bool render_figure(const ChartSpec& spec, const std::filesystem::path& png, cons
     }
   }
 
+  // Twice: the chart rescales its plots' cached points only after painting them once, and the
+  // axes' ranges, known after the first, decide the legend's corner.
+  context->window()->Render();
+  place_legend(chart, spec);
   context->window()->Render();
   try {
     write_window_png(context->window(), png);

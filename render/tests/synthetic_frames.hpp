@@ -1,7 +1,7 @@
 #pragma once
 // Frames made by hand for the render tests: no engine needed.
+#include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -69,20 +69,12 @@ struct SyntheticRun {
   }
 };
 
-// A PNG read back with vtkPNGReader, rows from the top.
-struct Image {
-  int width = 0, height = 0, components = 0;
-  std::vector<std::uint8_t> data;  // row-major from the top
-  const std::uint8_t* at(int x, int y) const { return &data[(static_cast<std::size_t>(y) * width + x) * components]; }
-};
-Image read_png(const std::filesystem::path& png);
-
-// Pixels within `tolerance` (per channel, 0..255) of `rgb` (0..1).
-long count_colour(const Image& image, const double rgb[3], int tolerance);
-// Mean column of such pixels (-1 when there are none).
-double mean_column_of_colour(const Image& image, const double rgb[3], int tolerance);
-
-// Where the test files go (kept, to be looked at).
-std::filesystem::path output_dir(const std::string& test);
+// Where the test files go (emptied first, kept afterwards to be looked at).
+inline std::filesystem::path output_dir(const std::string& test) {
+  const auto folder = std::filesystem::path(SHAKER_RENDER_TEST_OUTPUT) / test;
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  return folder;
+}
 
 }  // namespace shaker::render_test

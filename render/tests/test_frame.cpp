@@ -15,6 +15,7 @@
 #include "frame_scene.hpp"
 #include "frame_writers.hpp"
 #include "render_sink.hpp"
+#include "png_readback.hpp"
 #include "synthetic_frames.hpp"
 
 using namespace shaker;

@@ -1,5 +1,7 @@
-#include "synthetic_frames.hpp"
+#include "png_readback.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include <vtkImageData.h>
@@ -51,13 +53,6 @@ double mean_column_of_colour(const Image& image, const double rgb[3], int tolera
     for (int x = 0; x < image.width; ++x)
       if (near(image.at(x, y), rgb, tolerance)) sum += x, ++count;
   return count ? sum / count : -1;
-}
-
-std::filesystem::path output_dir(const std::string& test) {
-  const auto folder = std::filesystem::path(SHAKER_RENDER_TEST_OUTPUT) / test;
-  std::filesystem::remove_all(folder);
-  std::filesystem::create_directories(folder);
-  return folder;
 }
 
 }  // namespace shaker::render_test
