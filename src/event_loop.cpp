@@ -131,23 +131,15 @@ void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
   }
 }
 
-// Contact time of a (at now_) and b (at its own time, imaged by shift); infinity if they
-// are receding or miss. The form c / (-b + sqrt(disc)) avoids cancellation.
+// Contact time of a (at now_) and b (at its own time, imaged by shift).
 template <class Rule>
 double EventLoop<Rule>::pair_time(const Sphere& a, const Sphere& b, const Vec3& shift) const {
-  const Vec3 dr = a.r - (b.r + b.v * (now_ - b.t) + shift);
-  const Vec3 dv = a.v - b.v;
-  const double bb = dr.dot(dv);
-  if (bb >= 0) return kInf;
-  const double c = dr.squaredNorm() - 1.0;
-  if (c <= 0) return now_;  // touching (round-off) and approaching: collide now
-  const double disc = bb * bb - dv.squaredNorm() * c;
-  if (disc <= 0) return kInf;
-  return now_ + c / (-bb + std::sqrt(disc));
+  return now_ + pair_contact_delay(a.r - (b.r + b.v * (now_ - b.t) + shift), a.v - b.v);
 }
 
 template <class Rule>
 void EventLoop<Rule>::predict(std::uint32_t i) {
+  advance(spheres_[i]);  // predictions start from the sphere's state now
   const Sphere& s = spheres_[i];
   Event best;
   double t_best = kInf;

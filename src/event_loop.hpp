@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "shaker/contact.hpp"
 #include "shaker/event_queue.hpp"
 #include "shaker/simulation.hpp"
 

@@ -1,5 +1,16 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
+
+# Engine, scenes, statistics and runs. Physics tests with longer runs carry the tag [physics].
+add_executable(test_shaker
+  main.cpp
+  test_box_motion.cpp
+  test_collisions.cpp
+  test_engine.cpp
+)
+target_link_libraries(test_shaker PRIVATE shaker_core Catch2::Catch2)
+catch_discover_tests(test_shaker TEST_PREFIX "shaker: ")
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/theory/CMakeLists.txt)
   add_subdirectory(theory)
 endif()
