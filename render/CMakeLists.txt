@@ -25,6 +25,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(GLEW REQUIRED)
 find_package(X11 REQUIRED)
+find_package(Threads REQUIRED)
 
 # The plugin's code as objects, so that the module and the tests share one compiled copy.
 add_library(shaker_render_objects OBJECT
@@ -39,13 +40,14 @@ add_library(shaker_render_objects OBJECT
   plugin/glew_init_shim.cpp
   plugin/movie.cpp
   plugin/osmesa_context.cpp
+  plugin/png_pipeline.cpp
   plugin/plugin_entry.cpp
   plugin/render_sink.cpp
   plugin/x_context.cpp)
 target_include_directories(shaker_render_objects PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(shaker_render_objects PUBLIC
-  Eigen3::Eigen ${VTK_LIBRARIES} OpenGL::EGL GLEW::GLEW X11::X11 ${CMAKE_DL_LIBS})
+  Eigen3::Eigen ${VTK_LIBRARIES} OpenGL::EGL GLEW::GLEW X11::X11 Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(shaker_render_objects PROPERTIES
   POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # VTK's factories (OpenGL2 implementations, FreeType text, context 2D) register through autoinit.

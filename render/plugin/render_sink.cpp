@@ -13,6 +13,7 @@
 #include "frame_writers.hpp"
 #include "gl_context.hpp"
 #include "movie.hpp"
+#include "png_pipeline.hpp"
 
 namespace shaker::render {
 namespace {
@@ -59,6 +60,12 @@ RenderSink::RenderSink(const RenderOptions& options, std::unique_ptr<GlContext> 
 }
 
 RenderSink::~RenderSink() {
+  try {
+    if (png_) png_->finish();
+  } catch (...) {
+    // a destructor cannot report it; end() would have
+  }
+  png_.reset();
   // VTK objects holding GL resources go first, while the context still exists.
   chart_.reset();
   scene_.reset();
@@ -70,6 +77,7 @@ RenderSink::~RenderSink() {
 }
 
 std::string RenderSink::backend() const { return context_->backend(); }
+vtkRenderWindow* RenderSink::window() const { return context_->window(); }
 
 void RenderSink::begin(const RunInfo& run) {
   run_ = run;
@@ -99,7 +107,10 @@ void RenderSink::render_only(const Frame& frame) {
 void RenderSink::write(const Frame& frame) {
   render_only(frame);
   const std::string stem = frame_stem(frame.index);
-  if (options_.png) write_window_png(context_->window(), frames_dir_ / (stem + ".png"));
+  if (options_.png) {
+    if (!png_) png_ = std::make_unique<PngPipeline>(context_->window());
+    png_->write(frames_dir_ / (stem + ".png"));
+  }
   if (options_.vtp) {
     const auto vtp = frames_dir_ / (stem + ".vtp");
     write_spheres_vtp(scene_->spheres(), frame.time, vtp);
@@ -111,6 +122,7 @@ void RenderSink::write(const Frame& frame) {
 }
 
 void RenderSink::end() {
+  if (png_) png_->finish();  // every PNG on disk before the movie reads them
   if (pvd_) pvd_->write();
   if (options_.movie && frames_written_ > 0) {
     // A resumed run continues the numbering: start from frame 0 when its PNG is there.

@@ -12,6 +12,7 @@
 #include "shaker/render_plugin.hpp"
 
 class vtkRenderer;
+class vtkRenderWindow;
 
 namespace shaker::render {
 
@@ -19,6 +20,7 @@ class GlContext;
 class FrameScene;
 class EnergyChart;
 class PvdCollection;
+class PngPipeline;
 
 // Empty when the options are usable, else what is wrong with them.
 std::string check_render_options(const RenderOptions& options);
@@ -37,6 +39,7 @@ class RenderSink final : public FrameSink {
   const std::filesystem::path& frames_dir() const { return frames_dir_; }
   // Draws `frame` into the window without writing anything (for benchmarks).
   void render_only(const Frame& frame);
+  vtkRenderWindow* window() const;
 
  private:
   RenderSink(const RenderOptions& options, std::unique_ptr<GlContext> context);
@@ -47,6 +50,7 @@ class RenderSink final : public FrameSink {
   std::unique_ptr<FrameScene> scene_;
   std::unique_ptr<EnergyChart> chart_;
   std::unique_ptr<PvdCollection> pvd_;
+  std::unique_ptr<PngPipeline> png_;
   RunInfo run_;
   bool begun_ = false;
   std::filesystem::path frames_dir_;
