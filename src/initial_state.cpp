@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "shaker/rng.hpp"
+#include "shaker/theory.hpp"
 
 namespace shaker {
 
@@ -139,8 +140,13 @@ InitialState make_initial_state(const Scene& s) {
   const double inertia = s.restitution.q * kRadius * kRadius;
   double energy = s.initial_energy;
   if (energy == 0) {
+    // Start near the steady state: the balance model's prediction where it applies.
     const double vw = BoxMotion(s.law, s.amplitude(), s.phase).wall_speed();
     energy = vw > 0 ? 1.5 * vw * vw : 1.5;
+    if (s.law == ShakerLaw::Sawtooth && vw > 0 && s.x_boundary == "walls" && s.restitution.eps < 1) {
+      const auto predicted = theory::solve_energy(theory::Model::Balance, s.rho, s.restitution.eps, s.amplitude(), s.n);
+      if (predicted.found) energy = predicted.E_star;
+    }
   }
   double total = 0;
   for (const auto& comp : s.components) {

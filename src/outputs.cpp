@@ -135,6 +135,7 @@ nlohmann::json summary_json(const RunResult& r) {
   j["steady"] = r.steady;
   if (!r.steady_note.empty()) j["note"] = r.steady_note;
   j["cycles"] = {{"total", r.cycles_total}, {"equilibration", r.equilibration_cycles}, {"averaging", r.averaging_cycles}};
+  j["averaging_restarts"] = r.averaging_restarts;
   j["equilibration_time"] = r.equilibration_time >= 0 ? nlohmann::json(r.equilibration_time) : nlohmann::json();
   nlohmann::json means = nlohmann::json::object();
   if (r.steady)

@@ -150,6 +150,7 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
   long averaging_start = 0;
   CollisionCounts counts_at_start;
   std::vector<std::vector<double>> cycles;  // per-cycle values, all cycles
+  std::vector<CollisionCounts> counts_by_cycle;  // cumulative, at the end of each cycle
   CycleSums current;
   CollisionCounts counts_prev = sim->counts();
   Accumulators sums_prev = sim->accumulators();
@@ -253,6 +254,7 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
       current = {};
       counts_prev = counts_now;
       sums_prev = sums_now;
+      counts_by_cycle.push_back(counts_now);
       const long done = static_cast<long>(cycles.size());
 
       if (phase == Phase::Equilibrating) {
@@ -283,6 +285,16 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
         if (!finished && done >= scene.max_cycles && (scene.collisions_per_sphere > 0 || scene.target_error > 0)) {
           result.steady_note = fmt::format("the averaging target was not reached within schedule.max_cycles = {}", scene.max_cycles);
           finished = true;
+        }
+        if (finished && auto_equilibration && done < scene.max_cycles) {
+          // The window test can pass on a slow, noisy rise: let MSER decide how much warm-up
+          // the whole record shows, and if that reaches into the averaging, average afresh.
+          const std::size_t d = std::max(mser_truncation(column("E")), mser_truncation(column("x_fraction")));
+          if (static_cast<long>(d) > averaging_start) {
+            begin_averaging(static_cast<long>(d), counts_by_cycle[d - 1], e);
+            ++result.averaging_restarts;
+            finished = false;
+          }
         }
         if (finished) phase = Phase::Done;
       }

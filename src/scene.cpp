@@ -183,8 +183,8 @@ const std::vector<Key>& keys() {
     k.push_back(choice("initial.placement", [](Scene& s, const std::string& x) { s.placement = x; },
                        "\"lattice\"", {"lattice", "random"},
                        "initial positions: random sites of an FCC lattice, or random sequential addition"));
-    k.push_back(real("initial.energy", &Scene::initial_energy, "0 (3/2 v_w^2)", 0, 1e12, false,
-                     "initial kinetic energy per sphere E*, Maxwellian, shared among initial.components"));
+    k.push_back(real("initial.energy", &Scene::initial_energy, "0 (predicted)", 0, 1e12, false,
+                     "initial kinetic energy per sphere E*, Maxwellian, shared among initial.components; 0: the balance model's steady state (else 3/2 v_w^2, or 3/2 without shaker)"));
     k.push_back({{"initial.components", "list of strings", "[\"x\", \"y\", \"z\"]", "x, y, z, rx, ry, rz",
                   "velocity components that hold the initial energy (rx, ry, rz: angular, rough spheres)"},
                  [](Scene& s, const toml::node& v) {

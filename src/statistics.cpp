@@ -75,4 +75,27 @@ std::size_t settle_index(std::span<const double> values, std::size_t window, dou
   return answer;
 }
 
+std::size_t mser_truncation(std::span<const double> values, std::size_t batch) {
+  const std::size_t n = values.size();
+  if (n < 4 * batch) return 0;
+  // Suffix sums give each candidate's statistic in O(1).
+  std::vector<double> sum(n + 1, 0.0), sum2(n + 1, 0.0);
+  for (std::size_t k = n; k-- > 0;) {
+    sum[k] = sum[k + 1] + values[k];
+    sum2[k] = sum2[k + 1] + values[k] * values[k];
+  }
+  std::size_t best = 0;
+  double best_stat = INFINITY;
+  for (std::size_t d = 0; d <= n / 2; d += batch) {
+    const double m = static_cast<double>(n - d);
+    const double ss = sum2[d] - sum[d] * sum[d] / m;
+    const double stat = ss / (m * m);
+    if (stat < best_stat) {
+      best_stat = stat;
+      best = d;
+    }
+  }
+  return best;
+}
+
 }  // namespace shaker

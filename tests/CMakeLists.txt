@@ -7,7 +7,10 @@ add_executable(test_shaker
   test_box_motion.cpp
   test_collisions.cpp
   test_engine.cpp
+  test_scene.cpp
+  test_statistics.cpp
 )
+target_compile_definitions(test_shaker PRIVATE SHAKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_shaker PRIVATE shaker_core Catch2::Catch2)
 catch_discover_tests(test_shaker TEST_PREFIX "shaker: ")
 

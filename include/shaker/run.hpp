@@ -44,6 +44,7 @@ struct RunResult {
   std::string steady_note;
   long cycles_total = 0, equilibration_cycles = 0, averaging_cycles = 0;
   double equilibration_time = -1;   // cycles; -1: not determined
+  int averaging_restarts = 0;       // times MSER moved the start of averaging later
   std::map<std::string, Estimate> means;  // steady-state means over per-cycle means
   CollisionCounts counts;           // whole run
   CollisionCounts counts_averaging; // averaging period only

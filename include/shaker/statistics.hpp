@@ -28,4 +28,9 @@ bool halves_agree(std::span<const double> values, double sigmas);
 // `steady` for every c' >= c; values.size() when it never does.
 std::size_t settle_index(std::span<const double> values, std::size_t window, double steady, double tolerance);
 
+// MSER (White 1997): the truncation d <= n/2 that minimises sum_{k>=d} (x_k - mean_d)^2 / (n - d)^2,
+// i.e. the warm-up to discard so that what remains has the smallest standard error. Candidates
+// are multiples of `batch`.
+std::size_t mser_truncation(std::span<const double> values, std::size_t batch = 5);
+
 }  // namespace shaker

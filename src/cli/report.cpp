@@ -30,6 +30,7 @@ std::string run_report(const RunResult& r) {
                                 BoxMotion(s.law, s.amplitude(), s.phase).wall_speed());
   out += fmt::format("status: {}{}\n", r.status, r.steady_note.empty() ? "" : " — " + r.steady_note);
   out += fmt::format("cycles: {} equilibration + {} averaging", r.equilibration_cycles, r.averaging_cycles);
+  if (r.averaging_restarts > 0) out += fmt::format(" (averaging restarted {} times: MSER found a longer warm-up)", r.averaging_restarts);
   if (r.equilibration_time >= 0) out += fmt::format(" (x-energy fraction settled after {:.0f} cycles)", r.equilibration_time);
   out += "\n";
   if (r.steady) {

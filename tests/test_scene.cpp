@@ -1,0 +1,127 @@
+// Every documented scene error names the file, the key and the reason.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "shaker/initial_state.hpp"
+#include "shaker/run.hpp"
+#include "shaker/scene.hpp"
+
+using namespace shaker;
+
+namespace {
+// The SceneError of parsing `toml` (with `sets`), or fails the test.
+SceneError error_of(const std::string& toml, const std::vector<std::string>& sets = {}) {
+  try {
+    const auto points = parse_scene(toml, "bad.toml", sets);
+    for (const auto& p : points) make_initial_state(p.scene);
+  } catch (const SceneError& e) {
+    return e;
+  }
+  FAIL("no SceneError for:\n" << toml);
+  throw;
+}
+}  // namespace
+
+TEST_CASE("scene errors name the file, the key and the reason", "[scene]") {
+  struct Case {
+    const char* toml;
+    const char* key;
+    const char* reason;
+  };
+  const Case cases[] = {
+      {"[system]\nrhoo = 0.5\n", "system.rhoo", "unknown key"},
+      {"[sistem]\nN = 5\n", "sistem.N", "did you mean system.N"},
+      {"[system]\nN = \"many\"\n", "system.N", "expected an integer"},
+      {"[system]\nN = 0\n", "system.N", "outside [1,"},
+      {"[system]\nN = 2.5\n", "system.N", "expected an integer"},
+      {"[system]\neps = 1.5\n", "system.eps", "outside [0, 1]"},
+      {"[system]\neps = -0.1\n", "system.eps", "outside [0, 1]"},
+      {"[system]\nbeta = 2\n", "system.beta", "outside [-1, 1]"},
+      {"[system]\nrho = nan\n", "system.rho", "NaN"},
+      {"[system]\nrho = inf\n", "system.rho", "infinite"},
+      {"[system]\nrho = 0\n", "system.rho", "outside (0"},
+      {"[system]\nrho = 1.3\nN = 500\n", "system.rho", "out of reach of the lattice"},
+      {"[system]\nrho = 0.8\n[initial]\nplacement = \"random\"\n", "system.rho", "out of reach of random placement"},
+      {"[shaker]\nlaw = \"square\"\n", "shaker.law", "not one of: sawtooth, sine, none"},
+      {"[system]\nx_boundary = \"periodic\"\n", "system.x_boundary", "needs shaker.law = \"none\""},
+      {"[system]\nN = 4\nlateral = \"periodic\"\n", "system.N", "L >= 3 sigma"},
+      {"[initial]\ncomponents = [\"rz\"]\n", "initial.components", "needs rough spheres"},
+      {"[initial]\ncomponents = [\"w\"]\n", "initial.components", "not one of"},
+      {"[schedule]\nequilibration = \"soon\"\n", "schedule.equilibration", "neither a number nor \"auto\""},
+      {"[schedule]\naveraging_cycles = 10\ntarget_error = 0.01\n", "schedule", "only one of"},
+      {"[system]\nrho = [0.1, 0.2]\nN = [100, 200, 300]\n[sweep]\nzip = true\n", "system.rho", "equal lengths"},
+      {"[system]\nrho = [0.1, 0.2]\n[sweep]\nlabels = [\"a\"]\n", "sweep.labels", "1 labels for 2 points"},
+      {"[system]\nN = 5\n[[oops]]\n", "oops", "unknown key"},
+      {"[system]\nN = \n", "", "line 2"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.toml);
+    const SceneError e = error_of(c.toml);
+    CHECK(e.file == "bad.toml");
+    CHECK(e.key == c.key);
+    CHECK_THAT(e.what(), Catch::Contains(c.reason));
+    CHECK_THAT(e.what(), Catch::Contains("bad.toml"));
+  }
+}
+
+TEST_CASE("--set overrides any key and is validated like the file", "[scene]") {
+  const auto points = parse_scene("[system]\nN = 100\n", "s.toml", {"system.N=200", "shaker.lambda=0.25", "output.dir=/tmp/x"});
+  REQUIRE(points.size() == 1);
+  CHECK(points[0].scene.n == 200);
+  CHECK(points[0].scene.lambda == 0.25);
+  CHECK(points[0].scene.out_dir == "/tmp/x");
+  const SceneError e = error_of("[system]\nN = 100\n", {"system.eps=2"});
+  CHECK(e.key == "system.eps");
+  CHECK(error_of("", {"system.nn=2"}).key == "system.nn");
+  CHECK(error_of("", {"noequals"}).reason == "expected key=value");
+}
+
+TEST_CASE("lists make a sweep: product by default, zip on request", "[scene]") {
+  const auto product = parse_scene("[system]\nrho = [0.1, 0.2]\neps = [0.5, 0.7, 0.9]\n", "s.toml");
+  CHECK(product.size() == 6);
+  const auto zip = parse_scene("name = \"t\"\n[system]\nrho = [0.1, 0.2]\nN = [100, 500]\n[sweep]\nzip = true\nlabels = [\"run1\", \"run2\"]\n", "s.toml");
+  REQUIRE(zip.size() == 2);
+  CHECK(zip[1].scene.n == 500);
+  CHECK(zip[1].scene.rho == 0.2);
+  CHECK(zip[1].label == "run2");
+  CHECK(zip[1].scene.out_dir == std::filesystem::path("out/t/run2"));
+  // A list-valued key is not a sweep axis.
+  CHECK(parse_scene("[initial]\ncomponents = [\"x\", \"z\"]\n", "s.toml").size() == 1);
+}
+
+TEST_CASE("every scene key is documented in docs/scenes.md", "[scene]") {
+  std::ifstream in(SHAKER_SOURCE_DIR "/docs/scenes.md");
+  REQUIRE(in);
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& k : scene_keys()) {
+    INFO(k.key);
+    CHECK_THAT(doc, Catch::Contains("`" + k.key + "`"));
+  }
+}
+
+TEST_CASE("every shipped scene parses and its density is reachable", "[scene]") {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(SHAKER_SOURCE_DIR "/scenes")) {
+    if (entry.path().extension() != ".toml") continue;
+    INFO(entry.path());
+    ++files;
+    std::vector<SweepPoint> points;
+    REQUIRE_NOTHROW(points = load_scene(entry.path()));
+    for (const auto& p : points) CHECK_NOTHROW(make_initial_state(p.scene));
+  }
+  CHECK(files >= 2);
+}
+
+TEST_CASE("an unwritable output folder is a clear error before anything runs", "[scene]") {
+  Scene s = parse_scene("[system]\nN = 10\nrho = 0.1\n", "s.toml").front().scene;
+  s.out_dir = "/proc/shaker-cannot-write-here";
+  try {
+    run_scene(s);
+    FAIL("no error");
+  } catch (const SceneError& e) {
+    CHECK(e.key == "output.dir");
+    CHECK_THAT(e.what(), Catch::Contains("cannot write"));
+  }
+}

@@ -1,0 +1,49 @@
+// Blocking errors on series with known correlation.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "shaker/rng.hpp"
+#include "shaker/statistics.hpp"
+
+using namespace shaker;
+
+TEST_CASE("blocking recovers the standard error of an AR(1) series", "[statistics]") {
+  // x_k = phi x_{k-1} + noise: the variance of the mean of n values is
+  // sigma^2/n (1 + phi)/(1 - phi) with sigma^2 = 1/(1 - phi^2) for unit noise.
+  const double phi = 0.9;
+  const std::size_t n = 1 << 16;
+  const double expected = std::sqrt(1.0 / (1 - phi * phi) / n * (1 + phi) / (1 - phi));
+  // Average the estimate over independent series so that the test's own noise is small.
+  double sum = 0;
+  const int series = 20;
+  for (int s = 0; s < series; ++s) {
+    Rng rng(100 + s);
+    std::vector<double> x(n);
+    double v = 0;
+    for (auto& e : x) e = v = phi * v + rng.normal();
+    const Estimate est = blocked_mean(x);
+    sum += est.error;
+    // The naive error underestimates by sqrt((1 + phi)/(1 - phi)) ~ 4.4.
+    CHECK(naive_mean(x).error < 0.3 * expected);
+  }
+  // The blocked estimate's relative scatter per series is ~10%: the mean of 20 is good to ~3%.
+  CHECK(sum / series == Approx(expected).epsilon(0.1));
+}
+
+TEST_CASE("the drift test and the settling time", "[statistics]") {
+  Rng rng(3);
+  std::vector<double> flat(2000), drift(2000);
+  for (std::size_t k = 0; k < flat.size(); ++k) {
+    flat[k] = rng.normal();
+    drift[k] = rng.normal() + 1e-3 * k;
+  }
+  CHECK(halves_agree(flat, 4.0));
+  CHECK_FALSE(halves_agree(drift, 4.0));
+  // A relaxation exp(-k/50) from 1 to 0: |running mean over 10| < 0.05 from k ~ 50 ln(20) - 5.
+  std::vector<double> relax(1000);
+  for (std::size_t k = 0; k < relax.size(); ++k) relax[k] = std::exp(-double(k) / 50.0);
+  const std::size_t settle = settle_index(relax, 10, 0.0, 0.05);
+  CHECK(settle > 140);
+  CHECK(settle < 150);
+}
