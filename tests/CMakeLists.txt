@@ -9,6 +9,7 @@ add_executable(test_shaker
   test_engine.cpp
   test_scene.cpp
   test_statistics.cpp
+  test_equilibrium.cpp
 )
 target_compile_definitions(test_shaker PRIVATE SHAKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_shaker PRIVATE shaker_core Catch2::Catch2)
