@@ -33,8 +33,10 @@ std::string egl_error_name(EGLint code) {
 // EGL extension strings are space-separated names.
 bool has_extension(const char* extensions, const std::string& name) {
   if (!extensions) return false;
-  const std::string padded = " " + std::string(extensions) + " ";
-  return padded.find(" " + name + " ") != std::string::npos;
+  std::string padded(" "), needle(" ");  // built by appending: g++ 12 misjudges " " + string
+  padded.append(extensions).push_back(' ');
+  needle.append(name).push_back(' ');
+  return padded.find(needle) != std::string::npos;
 }
 
 // One EGLDisplay serves every context of the process; it is initialised once and never

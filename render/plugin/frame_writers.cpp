@@ -30,11 +30,11 @@ void commit_file(const std::filesystem::path& temporary, const std::filesystem::
   }
 }
 
-namespace {
-std::filesystem::path temporary_beside(const std::filesystem::path& target) {
-  return target.parent_path() / ("." + target.filename().string() + ".tmp");
+std::filesystem::path temporary_beside(const std::filesystem::path& target, const char* suffix) {
+  std::string name(".");  // built by appending: g++ 12 misjudges "." + string (-Wrestrict)
+  name.append(target.filename().string()).append(".").append(suffix);
+  return target.parent_path() / name;
 }
-}  // namespace
 
 void write_window_png(vtkRenderWindow* window, const std::filesystem::path& png) {
   vtkNew<vtkWindowToImageFilter> grab;

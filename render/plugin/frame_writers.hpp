@@ -37,6 +37,9 @@ class PvdCollection {
   std::vector<Entry> entries_;
 };
 
+// A hidden name beside `target` for writing it first: ".NAME.SUFFIX" in the same folder.
+std::filesystem::path temporary_beside(const std::filesystem::path& target, const char* suffix = "tmp");
+
 // Replaces `target` by `temporary` (same folder), or throws.
 void commit_file(const std::filesystem::path& temporary, const std::filesystem::path& target);
 

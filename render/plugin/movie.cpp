@@ -17,8 +17,8 @@ namespace shaker::render {
 
 void encode_movie(const std::filesystem::path& frames_dir, long first_index, double fps,
                   const std::filesystem::path& mp4) {
-  const auto temporary = mp4.parent_path() / ("." + mp4.stem().string() + ".tmp.mp4");
-  const auto log = mp4.parent_path() / ("." + mp4.stem().string() + ".ffmpeg.log");
+  const auto temporary = temporary_beside(mp4, "tmp.mp4");  // ffmpeg picks the format by the name
+  const auto log = temporary_beside(mp4, "ffmpeg.log");
   const std::string rate = std::to_string(fps);
   const std::vector<std::string> arguments = {
       "ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", rate,

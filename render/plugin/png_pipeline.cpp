@@ -67,7 +67,7 @@ void PngPipeline::work() {
     lock.unlock();
     std::exception_ptr failed;
     try {
-      const auto temporary = job.png.parent_path() / ("." + job.png.filename().string() + ".tmp");
+      const auto temporary = temporary_beside(job.png);
       encoder->SetInputData(job.pixels);
       encoder->SetFileName(temporary.c_str());
       encoder->Write();
