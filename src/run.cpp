@@ -126,7 +126,7 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
     h5 = std::make_unique<H5mdWriter>(scene, info);
     trajectory_sinks.push_back(h5.get());
   }
-  if (scene.frames_every > 0) {
+  if (scene.frames_every > 0 && !hooks.skip_render_plugin) {
     owned.push_back(make_picture_sink(scene));
     picture_sinks.push_back(owned.back().get());
   }

@@ -10,9 +10,12 @@ add_executable(test_shaker
   test_scene.cpp
   test_statistics.cpp
   test_equilibrium.cpp
+  test_run.cpp
 )
 target_compile_definitions(test_shaker PRIVATE SHAKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(test_shaker PRIVATE shaker_core Catch2::Catch2)
+target_link_libraries(test_shaker PRIVATE shaker_core Catch2::Catch2 ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+target_include_directories(test_shaker PRIVATE ${HDF5_INCLUDE_DIRS})
+set_source_files_properties(test_run.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)
 catch_discover_tests(test_shaker TEST_PREFIX "shaker: ")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/theory/CMakeLists.txt)

@@ -24,7 +24,8 @@ struct Progress {
 
 struct RunHooks {
   std::function<void(const Progress&)> progress;  // called about twice a second
-  std::vector<FrameSink*> extra_sinks;            // e.g. a test's recording sink
+  std::vector<FrameSink*> extra_sinks;            // get the picture frames (render.frames_every)
+  bool skip_render_plugin = false;                // picture frames only to extra_sinks (tests)
   const std::atomic<bool>* stop = nullptr;        // set (e.g. by SIGINT) to end the run early
 };
 
