@@ -1,7 +1,7 @@
 // Milliseconds per frame of the render sink at 10^3, 10^4, 10^5 spheres (1280x720 by default),
 // split into what a frame costs: drawing it (scene update + render + reading the pixels back)
 // and writing it (the same plus PNG encoding and the file). Synthetic frames, no engine.
-// Usage: bench_render_frames [--size WxH] [--no-chart] [--frames K] [N ...]
+// Usage: bench_render_frames [--gl egl|x] [--size WxH] [--no-chart] [--frames K] [N ...]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
     const std::string argument = argv[i];
     if (argument == "--size" && i + 1 < argc) {
       std::sscanf(argv[++i], "%dx%d", &options.width, &options.height);
+    } else if (argument == "--gl" && i + 1 < argc) {
+      options.gl = argv[++i];
     } else if (argument == "--no-chart") {
       options.chart = false;
     } else if (argument == "--frames" && i + 1 < argc) {
@@ -50,8 +52,8 @@ int main(int argc, char** argv) {
   }
   if (counts.empty()) counts = {1000, 10000, 100000};
 
-  std::printf("%dx%d, chart %s, %d frames each, median ms per frame\n", options.width, options.height,
-              options.chart ? "on" : "off", frames);
+  std::printf("%dx%d, gl %s, chart %s, %d frames each, ms per frame\n", options.width, options.height,
+              options.gl.c_str(), options.chart ? "on" : "off", frames);
   std::printf("%10s %12s %12s\n", "spheres", "draw+read", "with PNG");
   for (int n : counts) {
     const double density = 0.3;  // a moderately dense gas: side L = (N / rho)^(1/3)

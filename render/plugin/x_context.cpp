@@ -2,6 +2,7 @@
 // it cannot open a display, so the display is opened here first and handed to the window.
 #include <cstdlib>
 
+#include <GL/glx.h>
 #include <X11/Xlib.h>
 
 #include <vtkNew.h>
@@ -45,6 +46,14 @@ std::unique_ptr<GlContext> make_x_context(int width, int height, std::string& wh
   Display* display = XOpenDisplay(nullptr);
   if (!display) {
     why = std::string("cannot open X display '") + display_name + "'";
+    return nullptr;
+  }
+  // VTK gives up hard when the server has no usable GLX: check that first.
+  int glx_major = 0, glx_minor = 0, opcode = 0, event = 0, error = 0;
+  if (!XQueryExtension(display, "GLX", &opcode, &event, &error) ||
+      !glXQueryVersion(display, &glx_major, &glx_minor) || glx_major * 100 + glx_minor < 103) {
+    XCloseDisplay(display);
+    why = std::string("X display '") + display_name + "' has no GLX 1.3";
     return nullptr;
   }
   vtkNew<vtkRenderWindow> probe;  // the object factory must give an X window, not a generic one
