@@ -297,6 +297,7 @@ void flatten(const toml::table& table, const std::string& prefix,
 }
 
 std::string value_text(const toml::node& node) {
+  if (auto d = node.value_exact<double>()) return fmt::format("{}", *d);  // shortest round trip
   std::ostringstream os;
   node.visit([&](auto&& x) { os << x; });
   std::string s = os.str();

@@ -21,3 +21,25 @@ catch_discover_tests(test_shaker TEST_PREFIX "shaker: ")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/theory/CMakeLists.txt)
   add_subdirectory(theory)
 endif()
+
+# The command line end to end: exit codes and messages, never a crash.
+function(expect_shaker name code stdout_regex stderr_regex)
+  list(JOIN ARGN "|" arguments)
+  add_test(NAME "cli: ${name}"
+           COMMAND ${CMAKE_COMMAND} "-DARGS=$<TARGET_FILE:shaker>|${arguments}"
+                   -DEXPECT_CODE=${code} "-DEXPECT_STDOUT=${stdout_regex}" "-DEXPECT_STDERR=${stderr_regex}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/theory/expect_exit.cmake
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+expect_shaker(version 0 "^shaker [0-9]+\\.[0-9]+\\.[0-9]+" "" --version)
+expect_shaker(run_help 0 "--set.*--out.*--seed" "" run --help)
+expect_shaker(keys 0 "system\\.rho" "" keys)
+expect_shaker(missing_scene 1 "" "nowhere\\.toml: cannot be opened" run nowhere.toml)
+expect_shaker(bad_value 1 "" "bad_eps\\.toml: system\\.eps: 1\\.5 is outside \\[0, 1\\]" run ${data}/bad_eps.toml)
+expect_shaker(unknown_table 1 "" "typo_table\\.toml: shakr\\.lambda: unknown key \\(did you mean shaker\\.lambda\\?\\)" run ${data}/typo_table.toml)
+expect_shaker(bad_set 1 "" "system\\.N: 0 is outside" run ${data}/tiny_sweep.toml --set system.N=0)
+expect_shaker(sweep_needs_sweep_command 1 "" "is a sweep of 2 points: use `shaker sweep`" run ${data}/tiny_sweep.toml)
+expect_shaker(unwritable_out 1 "" "output\\.dir: cannot write to '/proc/shaker'" run ${data}/tiny_sweep.toml --set system.rho=0.2 --out /proc/shaker)
+expect_shaker(no_subcommand 106 "" "" )
+expect_shaker(sweep_two_points 0 "\\| rho=0\\.2 \\|.*\\| rho=0\\.4 \\|" "\\[2/2\\]" sweep ${data}/tiny_sweep.toml -j 2 --out sweep-test)
