@@ -29,7 +29,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
   RenderingContext2D RenderingContextOpenGL2 ChartsCore
   IOImage IOXML)
-find_package(OpenGL REQUIRED COMPONENTS EGL GLX)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL GLX)
 find_package(GLEW REQUIRED)
 find_package(X11 REQUIRED)
 find_package(Threads REQUIRED)
@@ -54,7 +54,7 @@ add_library(shaker_render_objects OBJECT
 target_include_directories(shaker_render_objects PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/plugin ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(shaker_render_objects PUBLIC
-  Eigen3::Eigen ${VTK_LIBRARIES} OpenGL::EGL OpenGL::GLX GLEW::GLEW X11::X11 Threads::Threads ${CMAKE_DL_LIBS})
+  Eigen3::Eigen ${VTK_LIBRARIES} OpenGL::OpenGL OpenGL::EGL OpenGL::GLX GLEW::GLEW X11::X11 Threads::Threads ${CMAKE_DL_LIBS})
 set_target_properties(shaker_render_objects PROPERTIES
   POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # VTK's factories (OpenGL2 implementations, FreeType text, context 2D) register through autoinit.

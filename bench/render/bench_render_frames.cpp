@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < frames; ++k, ++index) sink->write(synthetic.frame(index, index / 25.0));
     sink->end();
     const double write = milliseconds_since(start) / frames;
+    if (n == counts.front()) std::printf("# %s\n", sink->renderer().c_str());  // which GL drew
     std::printf("%10d %12.1f %12.1f\n", n, median(draw), write);
   }
   return 0;

@@ -106,6 +106,7 @@ class EglContext final : public GlContext {
     window_->SetIsCurrent(true);         // without these two the frames come out black
     window_->SetReadyForRendering(true);
     window_->SetMapped(1);
+    renderer_ = current_gl_renderer();
   }
 
   ~EglContext() override {

@@ -4,9 +4,17 @@
 
 #include "gl_context.hpp"
 
+#include <GL/gl.h>
+
 namespace shaker::render {
 namespace {
 std::atomic<long> contexts_created{0};
+}
+
+std::string current_gl_renderer() {
+  const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  return std::string(renderer ? renderer : "unknown renderer") + ", OpenGL " + (version ? version : "?");
 }
 
 long gl_contexts_created() { return contexts_created.load(); }

@@ -18,7 +18,15 @@ class GlContext {
   virtual vtkRenderWindow* window() = 0;
   // Which backend made it ("egl", "x", "osmesa").
   virtual std::string backend() const = 0;
+  // The GL that draws, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core Profile) Mesa 22.3.6".
+  std::string renderer() const { return renderer_; }
+
+ protected:
+  std::string renderer_;
 };
+
+// GL_RENDERER and GL_VERSION of the current context.
+std::string current_gl_renderer();
 
 // Each backend: nullptr with the reason in `why` when it cannot run here.
 std::unique_ptr<GlContext> make_egl_context(int width, int height, std::string& why);

@@ -77,6 +77,7 @@ RenderSink::~RenderSink() {
 }
 
 std::string RenderSink::backend() const { return context_->backend(); }
+std::string RenderSink::renderer() const { return context_->renderer(); }
 vtkRenderWindow* RenderSink::window() const { return context_->window(); }
 
 void RenderSink::begin(const RunInfo& run) {

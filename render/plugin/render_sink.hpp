@@ -36,6 +36,7 @@ class RenderSink final : public FrameSink {
   void end() override;                       // throws std::runtime_error when the movie fails
 
   std::string backend() const;
+  std::string renderer() const;  // the GL that draws
   const std::filesystem::path& frames_dir() const { return frames_dir_; }
   // Draws `frame` into the window without writing anything (for benchmarks).
   void render_only(const Frame& frame);

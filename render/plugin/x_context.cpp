@@ -21,6 +21,8 @@ class XContext final : public GlContext {
     window_->SetOffScreenRendering(1);  // pictures only; nothing pops up on the screen
     window_->SetMultiSamples(0);
     window_->SetSize(width, height);
+    window_->Start();  // makes the GLX context current, so that it can say what it is
+    renderer_ = current_gl_renderer();
   }
   ~XContext() override {
     window_->Finalize();

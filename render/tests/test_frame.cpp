@@ -12,6 +12,7 @@
 
 #include "colormap.hpp"
 #include "energy_chart.hpp"
+#include "figure_chart.hpp"
 #include "frame_scene.hpp"
 #include "frame_writers.hpp"
 #include "render_sink.hpp"
@@ -221,4 +222,44 @@ TEST_CASE("bad options and missing backends give messages, not aborts", "[frame]
   auto sink = render::RenderSink::create(options, error);
   REQUIRE(sink);
   CHECK(sink->backend() == "egl");
+}
+
+TEST_CASE("two live sinks and a chart in between keep to their own contexts", "[frame]") {
+  const auto out = output_dir("two_sinks");
+  RenderOptions wide, small;
+  wide.frames_dir = out / "wide";
+  small.width = 400;
+  small.height = 300;
+  small.chart = false;
+  small.energy_min = 0;
+  small.energy_max = 2;
+  small.frames_dir = out / "small";
+  SyntheticRun a(512, 10.0, 2.0), b(1, 2.0, 0.05);
+  b.velocity[0] = Vec3(1.0, 0.5, -0.5);  // E = 0.75
+  b.box_frame_position[0] = Vec3(1, 1, 1);
+  auto first = make_sink(wide);
+  auto second = make_sink(small);
+  first->begin(a.run);
+  second->begin(b.run);
+  for (long i = 0; i < 3; ++i) {
+    first->write(a.frame(i, 0.1 * i));
+    Frame frame = b.frame(i, 0.0);
+    b.position[0] = Vec3(1, 1, 1);
+    second->write(frame);
+    ChartSpec spec;
+    spec.series = {Series{"line", {0, 1}, {0, 1}, {}, true}};
+    std::string error;
+    REQUIRE(render::render_figure(spec, out / ("chart_" + std::to_string(i) + ".png"), "egl", error));
+  }
+  first->end();
+  second->end();
+  const Image big = read_png(wide.frames_dir / "frame_00002.png");
+  CHECK(big.width == 1280);
+  const Image one = read_png(small.frames_dir / "frame_00002.png");
+  CHECK(one.width == 400);
+  std::string error;
+  double expected[3];
+  render::make_colormap("viridis", 0, 2, error)->GetColor(0.75, expected);
+  const auto* centre = one.at(200, 150);
+  for (int k = 0; k < 3; ++k) CHECK(std::abs(centre[k] - expected[k] * 255) <= 4);
 }
