@@ -74,5 +74,6 @@ if(TARGET shaker)
 endif()
 
 if(SHAKER_TESTS)
+  enable_testing()  # render/ comes before the top level's enable_testing(); ctest must see it
   add_subdirectory(tests)
 endif()

@@ -3,7 +3,6 @@ if(NOT COMMAND catch_discover_tests)
   find_package(Catch2 2.13 REQUIRED)
   include(Catch)
 endif()
-enable_testing()
 
 set(render_test_output ${CMAKE_CURRENT_BINARY_DIR}/output)
 
