@@ -28,10 +28,12 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const InitialState& state
   }
   if (config.wall_rule == WallRule::Paper) last_offgoing_.assign(n, 0);
   events_.assign(n, Event{});
+  id_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) id_[i] = i;
   build_cells();
   queue_.reset(n);
   queue_.build(std::vector<double>(n, kInf));
-  for (std::uint32_t i = 0; i < n; ++i) predict(i);
+  reorder();
 }
 
 template <class Rule>
@@ -56,6 +58,10 @@ void EventLoop<Rule>::build_cells() {
   }
   const std::size_t cells = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
   head_.assign(cells, -1);
+  interior_offsets_.clear();
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) interior_offsets_.push_back((dx * nc_[1] + dy) * nc_[2] + dz);
   next_.assign(spheres_.size(), -1);
   prev_.assign(spheres_.size(), -1);
   const double X = box_.X(now_);
@@ -94,12 +100,19 @@ void EventLoop<Rule>::unlink(std::uint32_t i) {
   if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
 }
 
-// Calls f(j, shift) for every sphere j in the 27 cells around `cell`; shift is the periodic
-// image offset to add to j's position.
+// The (up to) 27 cells around `cell`, with the periodic image offset of each as seen from
+// `cell`. Interior cells, the great majority, take a fast path with precomputed offsets.
 template <class Rule>
-template <class F>
-void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
+int EventLoop<Rule>::neighbour_cells(int cell, Neighbours& out) const {
   const auto c = cell_coords(cell);
+  if (c[0] > 0 && c[0] < nc_[0] - 1 && c[1] > 0 && c[1] < nc_[1] - 1 && c[2] > 0 && c[2] < nc_[2] - 1) {
+    for (int k = 0; k < 27; ++k) {
+      out.cell[k] = cell + interior_offsets_[k];
+      out.shift[k] = Vec3::Zero();
+    }
+    return 27;
+  }
+  int n = 0;
   for (int dx = -1; dx <= 1; ++dx) {
     int cx = c[0] + dx;
     double sx = 0;
@@ -124,17 +137,22 @@ void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
           sz = cz < 0 ? -L_ : L_;
           cz = cz < 0 ? nc_[2] - 1 : 0;
         }
-        const Vec3 shift(sx, sy, sz);
-        for (int j = head_[(cx * nc_[1] + cy) * nc_[2] + cz]; j >= 0; j = next_[j]) f(j, shift);
+        out.cell[n] = (cx * nc_[1] + cy) * nc_[2] + cz;
+        out.shift[n++] = Vec3(sx, sy, sz);
       }
     }
   }
+  return n;
 }
 
-// Contact time of a (at now_) and b (at its own time, imaged by shift).
+// Calls f(j, shift) for every sphere j in the 27 cells around `cell`.
 template <class Rule>
-double EventLoop<Rule>::pair_time(const Sphere& a, const Sphere& b, const Vec3& shift) const {
-  return now_ + pair_contact_delay(a.r - (b.r + b.v * (now_ - b.t) + shift), a.v - b.v);
+template <class F>
+void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
+  Neighbours nb;
+  const int n = neighbour_cells(cell, nb);
+  for (int k = 0; k < n; ++k)
+    for (int j = head_[nb.cell[k]]; j >= 0; j = next_[j]) f(j, nb.shift[k]);
 }
 
 template <class Rule>
@@ -160,16 +178,42 @@ void EventLoop<Rule>::predict(std::uint32_t i) {
       best.side = static_cast<std::int8_t>(e.side);
     }
   }
-  for_each_neighbour(s.cell, [&](int j, const Vec3& shift) {
-    if (static_cast<std::uint32_t>(j) == i) return;
-    const double t = pair_time(s, spheres_[j], shift);
-    if (t < t_best) {
-      t_best = t;
-      best.kind = kPair;
-      best.partner = j;
-      best.partner_count = spheres_[j].count;
+  // Pairs: the hot loop, on locals. i's position is imaged instead of each partner's.
+  Neighbours nb;
+  const int cells = neighbour_cells(s.cell, nb);
+  const std::int32_t self = static_cast<std::int32_t>(i);
+  const double now = now_;
+  const Vec3 vi = s.v;
+  double dt_best = t_best - now;
+  std::int32_t partner = -1;
+  for (int k = 0; k < cells; ++k) {
+    // Written out in components: Eigen's expression templates cost ~3x here.
+    const double rx = s.r.x() - nb.shift[k].x(), ry = s.r.y() - nb.shift[k].y(), rz = s.r.z() - nb.shift[k].z();
+    for (std::int32_t j = head_[nb.cell[k]]; j >= 0; j = next_[j]) {
+      const Sphere& b = spheres_[j];
+      const double vx = vi.x() - b.v.x(), vy = vi.y() - b.v.y(), vz = vi.z() - b.v.z();
+      const double lag = now - b.t;
+      const double dx = rx - (b.r.x() + b.v.x() * lag), dy = ry - (b.r.y() + b.v.y() * lag),
+                   dz = rz - (b.r.z() + b.v.z() * lag);
+      const double bb = dx * vx + dy * vy + dz * vz;
+      if (bb >= 0 || j == self) continue;  // receding (or itself): the common early exit
+      const double c = dx * dx + dy * dy + dz * dz - 1.0;
+      const double v2 = vx * vx + vy * vy + vz * vz;
+      const double disc = bb * bb - v2 * c;
+      if (disc <= 0 && c > 0) continue;
+      const double dt = c <= 0 ? 0.0 : c / (-bb + std::sqrt(disc));
+      if (dt < dt_best) {
+        dt_best = dt;
+        partner = j;
+      }
     }
-  });
+  }
+  if (partner >= 0) {
+    t_best = now + dt_best;
+    best.kind = kPair;
+    best.partner = partner;
+    best.partner_count = spheres_[partner].count;
+  }
   events_[i] = best;
   queue_.update(i, t_best);
 }
@@ -196,6 +240,7 @@ void EventLoop<Rule>::run_until(double t_abs) {
       case kCell: cross_cell(i, e); break;
       case kNone: predict(i); break;
     }
+    if (++events_since_reorder_ > kReorderEventsPerSphere * spheres_.size()) reorder();
     // Inelastic collapse: events pile up at one instant.
     if (now_ > stall_time_ + 1e-12) {
       stall_time_ = now_;
@@ -204,7 +249,7 @@ void EventLoop<Rule>::run_until(double t_abs) {
       throw NumericalError(fmt::format(
           "inelastic collapse at t = {:.12g}: sphere {} and its neighbours collided 10^7 times "
           "in less than 1e-12 cycles; lower the density, raise eps, or set system.tc",
-          time(), i));
+          time(), id_[i]));
     }
   }
   now_ = std::max(now_, t_end);
@@ -327,7 +372,7 @@ void EventLoop<Rule>::check_sphere(std::uint32_t i) const {
     if (x < kRadius - tol || x > L_ - kRadius + tol)
       throw NumericalError(fmt::format("sphere {} left the box along axis {} at t = {:.12g} "
                                        "(box-frame coordinate {:.15g}, L = {:.15g})",
-                                       i, d, time(), x, L_));
+                                       id_[i], d, time(), x, L_));
   }
   for_each_neighbour(s.cell, [&](int j, const Vec3& shift) {
     if (static_cast<std::uint32_t>(j) == i) return;
@@ -335,7 +380,7 @@ void EventLoop<Rule>::check_sphere(std::uint32_t i) const {
     const double dist = (s.r - (b.r + b.v * (now_ - b.t) + shift)).norm();
     if (dist < 1.0 - tol)
       throw NumericalError(fmt::format("spheres {} and {} overlap at t = {:.12g}: distance {:.15g} sigma",
-                                       i, j, time(), dist));
+                                       id_[i], id_[j], time(), dist));
   });
 }
 
@@ -366,7 +411,39 @@ void EventLoop<Rule>::rebase() {
   now_ -= shift;
   stall_time_ -= shift;
   origin_ += static_cast<long>(shift);
+  resynchronise();
+}
+
+template <class Rule>
+void EventLoop<Rule>::resynchronise() {
+  for (Sphere& s : spheres_) advance(s);
   for (std::uint32_t i = 0; i < spheres_.size(); ++i) predict(i);
+}
+
+// Sorts the spheres by cell (a counting sort; cells are numbered z fastest), so that the
+// spheres an event looks at sit together in memory; then rebuilds lists and events.
+template <class Rule>
+void EventLoop<Rule>::reorder() {
+  events_since_reorder_ = 0;
+  const std::size_t n = spheres_.size();
+  std::vector<std::uint32_t> start(head_.size() + 1, 0);
+  for (const Sphere& s : spheres_) ++start[s.cell + 1];
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[start[spheres_[i].cell]++] = i;
+  auto permute = [&](auto& v) {
+    if (v.empty()) return;
+    std::remove_reference_t<decltype(v)> sorted(n);
+    for (std::size_t k = 0; k < n; ++k) sorted[k] = v[order[k]];
+    v.swap(sorted);
+  };
+  permute(spheres_);
+  permute(id_);
+  permute(spin_);
+  permute(last_offgoing_);
+  std::fill(head_.begin(), head_.end(), -1);
+  for (std::uint32_t i = static_cast<std::uint32_t>(n); i-- > 0;) link(i, spheres_[i].cell);
+  resynchronise();
 }
 
 template <class Rule>
@@ -405,19 +482,22 @@ template <class Rule>
 void EventLoop<Rule>::positions(std::vector<Vec3>& out) const {
   out.resize(spheres_.size());
   for (std::size_t i = 0; i < spheres_.size(); ++i)
-    out[i] = spheres_[i].r + spheres_[i].v * (now_ - spheres_[i].t);
+    out[id_[i]] = spheres_[i].r + spheres_[i].v * (now_ - spheres_[i].t);
 }
 
 template <class Rule>
 void EventLoop<Rule>::velocities(std::vector<Vec3>& out) const {
   out.resize(spheres_.size());
-  for (std::size_t i = 0; i < spheres_.size(); ++i) out[i] = spheres_[i].v;
+  for (std::size_t i = 0; i < spheres_.size(); ++i) out[id_[i]] = spheres_[i].v;
 }
 
 template <class Rule>
 void EventLoop<Rule>::spins(std::vector<Vec3>& out) const {
-  if constexpr (Rule::has_spin) out = spin_;
-  else out.clear();
+  out.clear();
+  if constexpr (Rule::has_spin) {
+    out.resize(spin_.size());
+    for (std::size_t i = 0; i < spin_.size(); ++i) out[id_[i]] = spin_[i];
+  }
 }
 
 std::unique_ptr<Simulation> make_simulation(const SystemConfig& config, const InitialState& state) {

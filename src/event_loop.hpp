@@ -46,6 +46,9 @@ class EventLoop final : public Simulation {
   // Time is rebased by whole cycles (the shaker's period) once it passes this, so that
   // event times keep ~1e-14 absolute precision however long the run.
   static constexpr double kRebaseAfter = 64.0;
+  // Spheres are re-sorted by cell after this many events per sphere, so that neighbours stay
+  // close in memory as they diffuse.
+  static constexpr std::uint64_t kReorderEventsPerSphere = 16;
 
   struct Sphere {  // one cache line
     Vec3 r;              // lab-frame position at time t
@@ -71,6 +74,11 @@ class EventLoop final : public Simulation {
   int cell_of(const Vec3& box_position) const;
   void link(std::uint32_t i, int cell);
   void unlink(std::uint32_t i);
+  struct Neighbours {
+    int cell[27];
+    Vec3 shift[27];
+  };
+  int neighbour_cells(int cell, Neighbours& out) const;
   template <class F> void for_each_neighbour(int cell, F&& f) const;
 
   // Events.
@@ -78,13 +86,14 @@ class EventLoop final : public Simulation {
     s.r += s.v * (now_ - s.t);
     s.t = now_;
   }
-  double pair_time(const Sphere& a, const Sphere& b, const Vec3& shift) const;
   void predict(std::uint32_t i);
   void collide_pair(std::uint32_t i, const Event& e);
   void collide_wall(std::uint32_t i, const Event& e);
   void cross_cell(std::uint32_t i, const Event& e);
   void check_sphere(std::uint32_t i) const;
   void rebase();
+  void reorder();
+  void resynchronise();  // every sphere to now_, every event predicted afresh
   Vec3 minimum_image(Vec3 d) const;
 
   SystemConfig config_;
@@ -92,7 +101,8 @@ class EventLoop final : public Simulation {
   Rule rule_;
   double L_;
   bool periodic_[3];
-  std::vector<Sphere> spheres_;
+  std::vector<Sphere> spheres_;          // in cell order (see reorder()), not in id order
+  std::vector<std::uint32_t> id_;        // slot -> the sphere's id (its index in the scene)
   std::vector<Vec3> spin_;               // angular velocities, rough spheres only
   std::vector<Event> events_;
   std::vector<std::int8_t> last_offgoing_;  // paper wall rule: x-wall side of the last hit if off-going
@@ -100,11 +110,13 @@ class EventLoop final : public Simulation {
   int nc_[3];
   double cell_side_[3];
   std::vector<std::int32_t> head_, next_, prev_;
+  std::vector<int> interior_offsets_;  // linear index offsets of the 27 cells around an interior one
   double now_ = 0;
   long origin_ = 0;  // whole cycles removed from every time by rebase()
   CollisionCounts counts_;
   Accumulators sums_;
   double stall_time_ = -1;
+  std::uint64_t events_since_reorder_ = 0;
   std::uint64_t stall_events_ = 0;
 };
 

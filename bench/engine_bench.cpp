@@ -1,0 +1,93 @@
+// Collisions per second of the event loop: periodic elastic fluids across N and density, and
+// the shaker runs of Table 1. Prints a Markdown table; see bench/README.md.
+//   bench_engine [--quick] [N rho ...]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "shaker/initial_state.hpp"
+#include "shaker/scene.hpp"
+
+using namespace shaker;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Case {
+  std::string label, toml;
+  std::vector<std::string> sets;
+};
+
+// Warm up (melt the lattice), then time a fixed number of collisions.
+void measure(const Case& c, double collisions_per_sphere) {
+  const Scene s = parse_scene(c.toml, c.label, c.sets).front().scene;
+  auto sim = make_simulation(s.system_config(), make_initial_state(s));
+  const double n = static_cast<double>(s.n);
+  const auto target = [&](double per_sphere) { return sim->counts().collisions() + static_cast<std::uint64_t>(per_sphere * n); };
+  // Time steps of about one collision per sphere keep the overhead of run_until negligible.
+  double dt = 0.01;
+  const auto warm = target(5);
+  while (sim->counts().collisions() < warm) {
+    const auto before = sim->counts().collisions();
+    sim->run_until(sim->time() + dt);
+    if (sim->counts().collisions() - before < n / 2) dt *= 2;
+  }
+  const auto stop = target(collisions_per_sphere);
+  const auto c0 = sim->counts();
+  const auto t0 = Clock::now();
+  while (sim->counts().collisions() < stop) sim->run_until(sim->time() + dt);
+  const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto c1 = sim->counts();
+  const double colls = static_cast<double>(c1.collisions() - c0.collisions());
+  const double events = static_cast<double>(c1.events() - c0.events());
+  std::printf("| %s | %.0f | %.3g | %.3f | %.1f | %.2f |\n", c.label.c_str(), n, colls, secs, colls / secs / 1e6,
+              1e9 * secs / colls);
+  std::printf("|   (events per collision %.2f: cell crossings %.2f, stale %.2f) |||||\n", events / colls,
+              (c1.cell_crossings - c0.cell_crossings) / colls, (c1.stale - c0.stale) / colls);
+  std::fflush(stdout);
+}
+
+const char* kPeriodic = R"(
+  [system]
+  eps = 1.0
+  x_boundary = "periodic"
+  lateral = "periodic"
+  [shaker]
+  law = "none"
+  [initial]
+  energy = 1.5
+)";
+const char* kShaker = R"(
+  [system]
+  eps = 0.9
+  [shaker]
+  lambda = 1.0
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const bool quick = !args.empty() && args[0] == "--quick";
+  std::vector<Case> cases;
+  if (!args.empty() && !quick) {
+    for (std::size_t k = 0; k + 1 < args.size(); k += 2)
+      cases.push_back({fmt::format("periodic rho={}", args[k + 1]), kPeriodic, {"system.N=" + args[k], "system.rho=" + args[k + 1]}});
+  } else {
+    for (const char* rho : {"0.5", "0.9"})
+      for (const char* n : {"1000", "10000", "100000", "1000000"}) {
+        if (quick && std::string(n) == "1000000") continue;
+        cases.push_back({fmt::format("periodic rho={}", rho), kPeriodic, {std::string("system.N=") + n, std::string("system.rho=") + rho}});
+      }
+    cases.push_back({"Table 1 run 20 (rho=0.9, lambda=1)", kShaker, {"system.N=500", "system.rho=0.9"}});
+    cases.push_back({"Table 1 run 26 (rho=0.4, lambda=0.01)", kShaker, {"system.N=500", "system.rho=0.4", "shaker.lambda=0.01"}});
+    cases.push_back({"Table 1 run 12 (rho=0.01)", kShaker, {"system.N=500", "system.rho=0.01"}});
+  }
+  std::printf("| system | N | collisions | seconds | M collisions/s | ns/collision |\n|---|---|---|---|---|---|\n");
+  for (const auto& c : cases) measure(c, quick ? 20 : 100);
+}
