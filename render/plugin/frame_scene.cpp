@@ -254,13 +254,14 @@ void FrameScene::show(const Frame& frame) {
   spheres_->Modified();
 
   if (!have_colour_range_ && n > 0) {
-    // Automatic range: zero to the 99th percentile of this frame, so that a few fast spheres
-    // do not wash every other colour out.
+    // Automatic range: zero to the 99th percentile, so that a few fast spheres do not wash
+    // every other colour out; smoothed over frames, so that a movie's colours do not flicker.
     std::vector<float> sorted(e, e + n);
     const std::size_t rank = std::min(n - 1, static_cast<std::size_t>(0.99 * static_cast<double>(n)));
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(rank), sorted.end());
     const double top = sorted[rank] > 0 ? sorted[rank] : 1.0;
-    set_colour_range(0.0, top);
+    smoothed_top_ = smoothed_top_ > 0 ? 0.8 * smoothed_top_ + 0.2 * top : top;
+    set_colour_range(0.0, smoothed_top_);
   }
 
   if (!run_.periodic_x) {
@@ -284,7 +285,8 @@ void FrameScene::show(const Frame& frame) {
 
   char text[256];
   std::snprintf(text, sizeof text, "t = %.3f   cycle %ld\nE* = %.4g   \xCE\x93 = %.3f\nN = %d   X = %+.3f",
-                frame.time, frame.cycle, frame.energy.total(), frame.energy.gamma(), run_.n, box_x);
+                frame.time, frame.cycle, frame.energy.total(), frame.energy.gamma(), run_.n,
+                std::abs(box_x) < 5e-4 ? 0.0 : box_x);  // no "-0.000"
   overlay_->SetInput(text);
 }
 

@@ -48,7 +48,8 @@ class FrameScene {
   bool follow_box_ = false;     // the shaker's travel dwarfs the box: the camera rides along
   double camera_box_x_ = 0;     // box displacement the camera was placed for
   double colour_low_ = 0, colour_high_ = 1;
-  bool have_colour_range_ = false;
+  bool have_colour_range_ = false;  // fixed by the options
+  double smoothed_top_ = 0;          // automatic range: running top of the colour bar
 
   vtkNew<vtkPolyData> spheres_;
   vtkNew<vtkPointGaussianMapper> sphere_mapper_;
