@@ -4,6 +4,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
@@ -57,6 +58,13 @@ void write_window_png(vtkRenderWindow* window, const std::filesystem::path& png)
 void write_spheres_vtp(vtkPolyData* spheres, double time, const std::filesystem::path& vtp) {
   vtkNew<vtkPolyData> copy;
   copy->ShallowCopy(spheres);
+  // One vertex cell per sphere: without cells ParaView's default surface view shows nothing
+  // (its Point Gaussian representation with radius 0.5 draws them as spheres).
+  vtkNew<vtkCellArray> vertices;
+  const vtkIdType n = spheres->GetNumberOfPoints();
+  vertices->AllocateExact(n, n);
+  for (vtkIdType i = 0; i < n; ++i) vertices->InsertNextCell(1, &i);
+  copy->SetVerts(vertices);
   vtkNew<vtkDoubleArray> time_value;
   time_value->SetName("TimeValue");
   time_value->InsertNextValue(time);

@@ -171,6 +171,7 @@ TEST_CASE("VTK XML frames and a .pvd collection are written", "[frame]") {
   reader->SetFileName((out / "frames" / "frame_00001.vtp").c_str());
   reader->Update();
   CHECK(reader->GetOutput()->GetNumberOfPoints() == 27);
+  CHECK(reader->GetOutput()->GetNumberOfVerts() == 27);
   CHECK(reader->GetOutput()->GetPointData()->GetArray("kinetic_energy") != nullptr);
   CHECK(reader->GetOutput()->GetPointData()->GetArray("velocity") != nullptr);
 }
