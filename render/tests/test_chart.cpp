@@ -53,6 +53,8 @@ TEST_CASE("a chart PNG shows each series in its colour", "[chart]") {
     INFO("series " << spec.series[i].label);
     CHECK(count_colour(image, rgb.data(), 12) > 150);
   }
+  // and a palette colour no series uses is not there: the count above is not of anything
+  CHECK(count_colour(image, render::series_rgb(spec.series.size()).data(), 12) < 20);
 }
 
 TEST_CASE("a chart on log axes with error bars renders", "[chart]") {
