@@ -12,10 +12,12 @@ namespace {
 
 using CreateSink = FrameSink* (*)(const RenderOptions*, std::string*);
 using DrawChart = bool (*)(const ChartSpec*, const char*, const char*, std::string*);
+using DrawChartGrid = bool (*)(const ChartSpec*, int, int, const char*, const char*, std::string*);
 
 struct RenderModule {
   CreateSink create_sink = nullptr;
   DrawChart draw_chart = nullptr;
+  DrawChartGrid draw_chart_grid = nullptr;  // not in render_plugin.hpp: may be missing
 };
 
 std::atomic<long> modules_loaded{0}, sinks_created{0}, charts_drawn{0};
@@ -44,6 +46,7 @@ const RenderModule* render_module(std::string& error) {
     }
     module.create_sink = reinterpret_cast<CreateSink>(dlsym(handle, "shaker_render_create_sink"));
     module.draw_chart = reinterpret_cast<DrawChart>(dlsym(handle, "shaker_render_chart"));
+    module.draw_chart_grid = reinterpret_cast<DrawChartGrid>(dlsym(handle, "shaker_render_chart_grid"));
     if (!module.create_sink || !module.draw_chart) {
       tried += "\n  " + candidate.string() + ": not a shaker render module (entry points missing)";
       dlclose(handle);
@@ -84,6 +87,20 @@ bool render_chart(const ChartSpec& spec, const std::filesystem::path& png, const
   const RenderModule* module = render_module(error);
   if (!module) return false;
   const bool drawn = module->draw_chart(&spec, png.c_str(), gl.c_str(), &error);
+  if (drawn) ++charts_drawn;
+  return drawn;
+}
+
+bool render_chart_grid(std::span<const ChartSpec> panels, int columns, const std::filesystem::path& png,
+                       const std::string& gl, std::string& error) {
+  const RenderModule* module = render_module(error);
+  if (!module) return false;
+  if (!module->draw_chart_grid) {
+    error = "the render module has no shaker_render_chart_grid (rebuild libshaker_render.so)";
+    return false;
+  }
+  const bool drawn = module->draw_chart_grid(panels.data(), static_cast<int>(panels.size()), columns,
+                                             png.c_str(), gl.c_str(), &error);
   if (drawn) ++charts_drawn;
   return drawn;
 }

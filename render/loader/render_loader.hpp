@@ -4,6 +4,7 @@
 // VTK and a GL context, is loaded only when a sink or a chart is actually asked for.
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ std::unique_ptr<FrameSink> load_render_sink(const RenderOptions& options, std::s
 // Draws a chart into a PNG; false with `error` on failure. `gl` as in RenderOptions::gl.
 bool render_chart(const ChartSpec& spec, const std::filesystem::path& png, const std::string& gl,
                   std::string& error);
+
+// Several charts in one PNG, `columns` to a row (figures with panels, e.g. figure 11).
+bool render_chart_grid(std::span<const ChartSpec> panels, int columns, const std::filesystem::path& png,
+                       const std::string& gl, std::string& error);
 
 // Where the module is looked for, in order: $SHAKER_RENDER_MODULE, then libshaker_render.so
 // beside the running executable, then ../lib/shaker/ from it.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <vector>
 
 #include <vtkAxis.h>
 #include <vtkBrush.h>
@@ -102,29 +104,31 @@ std::array<double, 3> series_rgb(std::size_t i) {
   return {c[0], c[1], c[2]};
 }
 
-bool render_figure(const ChartSpec& spec, const std::filesystem::path& png, const std::string& gl,
-                   std::string& error) {
-  if (spec.width < 16 || spec.height < 16) {
-    error = "chart size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " is too small";
-    return false;
-  }
-  for (const auto& series : spec.series) {
-    if (series.x.size() != series.y.size() || (!series.yerr.empty() && series.yerr.size() != series.y.size())) {
-      error = "series '" + series.label + "': x, y and yerr must have the same length";
-      return false;
-    }
-  }
-  auto context = make_gl_context(gl, spec.width, spec.height, error);
-  if (!context) return false;
+namespace {
 
+std::string check_chart(const ChartSpec& spec) {
+  if (spec.width < 16 || spec.height < 16)
+    return "chart size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " is too small";
+  for (const auto& series : spec.series)
+    if (series.x.size() != series.y.size() || (!series.yerr.empty() && series.yerr.size() != series.y.size()))
+      return "series '" + series.label + "': x, y and yerr must have the same length";
+  return {};
+}
+
+// One chart in its own renderer (a viewport of the figure's window).
+struct Panel {
   vtkNew<vtkRenderer> renderer;
-  renderer->SetBackground(1, 1, 1);
   vtkNew<vtkChartXY> chart;
   vtkNew<vtkContextActor> actor;
-  actor->GetScene()->AddItem(chart);
-  actor->GetScene()->SetRenderer(renderer);
-  renderer->AddActor(actor);
-  context->window()->AddRenderer(renderer);
+  std::vector<vtkSmartPointer<vtkTable>> tables;  // the chart keeps no reference to its data
+};
+
+void build_panel(Panel& panel, const ChartSpec& spec) {
+  auto* chart = panel.chart.GetPointer();
+  panel.renderer->SetBackground(1, 1, 1);
+  panel.actor->GetScene()->AddItem(chart);
+  panel.actor->GetScene()->SetRenderer(panel.renderer);
+  panel.renderer->AddActor(panel.actor);
 
   chart->SetTitle(spec.title);
   use_dejavu(chart->GetTitleProperties(), 24);
@@ -139,13 +143,11 @@ bool render_figure(const ChartSpec& spec, const std::filesystem::path& png, cons
     use_dejavu(axis->GetLabelProperties(), 17);
     axis->GetGridPen()->SetColorF(0.88, 0.88, 0.88);
   }
-  chart->SetShowLegend(true);
-  chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
-  chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+  chart->SetShowLegend(!spec.series.empty());
   use_dejavu(chart->GetLegend()->GetLabelProperties(), 17);
   chart->GetLegend()->GetBrush()->SetColorF(1, 1, 1, 0.85);
 
-  // Caps one percent of the x span wide (a factor on a log axis).
+  // Caps 0.6% of the x span wide (a factor on a log axis).
   double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
   for (const auto& series : spec.series)
     for (double x : series.x)
@@ -153,7 +155,6 @@ bool render_figure(const ChartSpec& spec, const std::filesystem::path& png, cons
   const double span = x_max > x_min ? (spec.log_x ? std::log10(x_max / x_min) : x_max - x_min) : 1.0;
   const double cap = spec.log_x ? std::pow(10.0, 0.006 * span) : 0.006 * span;
 
-  std::vector<vtkSmartPointer<vtkTable>> tables;  // the chart keeps no reference to its data
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
     const Series& series = spec.series[i];
     const auto rgb = series_rgb(i);
@@ -163,10 +164,10 @@ bool render_figure(const ChartSpec& spec, const std::filesystem::path& png, cons
       table->SetValue(static_cast<vtkIdType>(k), 0, series.x[k]);
       table->SetValue(static_cast<vtkIdType>(k), 1, series.y[k]);
     }
-    tables.push_back(table);
+    panel.tables.push_back(table);
     if (!series.yerr.empty()) {
       auto bars = error_bar_table(series, spec.log_x, cap);
-      tables.push_back(bars);
+      panel.tables.push_back(bars);
       vtkPlot* plot = chart->AddPlot(vtkChart::LINE);
       plot->SetInputData(bars, 0, 1);
       plot->SetColor(rgb[0], rgb[1], rgb[2]);
@@ -187,21 +188,56 @@ bool render_figure(const ChartSpec& spec, const std::filesystem::path& png, cons
       points->SetMarkerSize(11);
     }
   }
+}
 
+}  // namespace
+
+bool render_figure(const ChartSpec& spec, const std::filesystem::path& png, const std::string& gl,
+                   std::string& error) {
+  return render_figure_grid({&spec, 1}, 1, png, gl, error);
+}
+
+bool render_figure_grid(std::span<const ChartSpec> panels, int columns, const std::filesystem::path& png,
+                        const std::string& gl, std::string& error) {
+  if (panels.empty()) {
+    error = "a figure needs at least one chart";
+    return false;
+  }
+  for (const auto& spec : panels) {
+    error = check_chart(spec);
+    if (!error.empty()) return false;
+  }
+  columns = std::clamp(columns, 1, static_cast<int>(panels.size()));
+  const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
+  int cell_width = 0, cell_height = 0;  // every cell as big as the biggest panel asks
+  for (const auto& spec : panels) cell_width = std::max(cell_width, spec.width), cell_height = std::max(cell_height, spec.height);
+  auto context = make_gl_context(gl, cell_width * columns, cell_height * rows, error);
+  if (!context) return false;
+
+  std::vector<std::unique_ptr<Panel>> built;
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    auto panel = std::make_unique<Panel>();
+    build_panel(*panel, panels[i]);
+    const int column = static_cast<int>(i) % columns, row = static_cast<int>(i) / columns;
+    panel->renderer->SetViewport(static_cast<double>(column) / columns, 1.0 - static_cast<double>(row + 1) / rows,
+                                 static_cast<double>(column + 1) / columns, 1.0 - static_cast<double>(row) / rows);
+    context->window()->AddRenderer(panel->renderer);
+    built.push_back(std::move(panel));
+  }
   // Twice: the chart rescales its plots' cached points only after painting them once, and the
-  // axes' ranges, known after the first, decide the legend's corner.
+  // axes' ranges, known after the first, decide the legends' corners.
   context->window()->Render();
-  place_legend(chart, spec);
+  for (std::size_t i = 0; i < panels.size(); ++i) place_legend(built[i]->chart, panels[i]);
   context->window()->Render();
+  bool written = true;
   try {
     write_window_png(context->window(), png);
   } catch (const std::exception& failure) {
     error = failure.what();
-    context->window()->RemoveRenderer(renderer);
-    return false;
+    written = false;
   }
-  context->window()->RemoveRenderer(renderer);
-  return true;
+  for (auto& panel : built) context->window()->RemoveRenderer(panel->renderer);
+  return written;
 }
 
 }  // namespace shaker::render

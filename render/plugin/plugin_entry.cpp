@@ -43,3 +43,24 @@ SHAKER_RENDER_EXPORT bool shaker_render_chart(const shaker::ChartSpec* spec, con
   if (error) *error = message;
   return false;
 }
+
+// Beyond render_plugin.hpp (an addition, not a change of it): several charts in one PNG, for
+// figures with panels. The loader looks it up by this name; see render_loader.hpp.
+SHAKER_RENDER_EXPORT bool shaker_render_chart_grid(const shaker::ChartSpec* panels, int count, int columns,
+                                                   const char* png_path, const char* gl, std::string* error) {
+  std::string message;
+  try {
+    if (!panels || count < 1 || !png_path) {
+      message = "no charts or no file name";
+    } else if (shaker::render::render_figure_grid({panels, static_cast<std::size_t>(count)}, columns, png_path,
+                                                  gl ? gl : "egl", message)) {
+      return true;
+    }
+  } catch (const std::exception& failure) {
+    message = failure.what();
+  } catch (...) {
+    message = "unknown failure while drawing the charts";
+  }
+  if (error) *error = message;
+  return false;
+}

@@ -1,6 +1,7 @@
 // Figures drawn by shaker_render_chart's implementation, read back from the PNG.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 
 #include "figure_chart.hpp"
@@ -86,4 +87,42 @@ TEST_CASE("a chart with mismatched series is refused with a message", "[chart]")
   std::string error;
   CHECK_FALSE(render::render_figure(spec, output_dir("chart_bad") / "bad.png", "egl", error));
   CHECK(error.find("broken") != std::string::npos);
+}
+
+TEST_CASE("several charts share one PNG, side by side", "[chart]") {
+  const auto out = output_dir("chart_grid");
+  ChartSpec distributions = maxwell_boltzmann_figure();
+  distributions.width = 700;
+  distributions.height = 500;
+  ChartSpec rms;
+  rms.title = "rms speed";
+  rms.x_title = "time (cycles)";
+  rms.y_title = "v_rms / (sigma omega)";
+  rms.width = 600;
+  rms.height = 500;
+  Series speed{"run 16", {}, {}, {}, true};
+  for (int i = 0; i <= 100; ++i) speed.x.push_back(i), speed.y.push_back(8 - 3 * std::exp(-i / 20.0));
+  rms.series = {speed};
+  const ChartSpec panels[2] = {distributions, rms};
+  std::string error;
+  const auto png = out / "fig11_like.png";
+  REQUIRE(render::render_figure_grid(panels, 2, png, "egl", error));
+  const Image image = read_png(png);
+  CHECK(image.width == 2 * 700);  // each cell as big as the biggest panel
+  CHECK(image.height == 500);
+  // The left panel's three series are in its half; the right panel's line in the other.
+  auto count_in = [&](const std::array<double, 3>& rgb, int x0, int x1) {
+    long count = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = x0; x < x1; ++x) {
+        const auto* p = image.at(x, y);
+        bool near = true;
+        for (int k = 0; k < 3; ++k) near = near && std::abs(p[k] - std::lround(rgb[k] * 255)) <= 12;
+        count += near;
+      }
+    return count;
+  };
+  CHECK(count_in(render::series_rgb(1), 0, 700) > 150);    // the simulation markers, left
+  CHECK(count_in(render::series_rgb(1), 700, 1400) < 20);  // and not on the right
+  CHECK(count_in(render::series_rgb(0), 700, 1400) > 150); // the rms line, right
 }

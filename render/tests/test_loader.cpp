@@ -112,6 +112,12 @@ TEST_CASE("the loader draws charts through the module", "[loader]") {
   CHECK(std::filesystem::exists(out / "chart.png"));
   CHECK(render_charts_drawn() == 1);
 
+  // Two panels side by side, as figure 11 wants.
+  const ChartSpec panels[2] = {spec, spec};
+  REQUIRE(render_chart_grid(panels, 2, out / "grid.png", "egl", error));
+  CHECK(png_size(out / "grid.png") == std::pair{2 * spec.width, spec.height});
+  CHECK(render_charts_drawn() == 2);
+
   CHECK_FALSE(render_chart(spec, out / "chart_x.png", "x", error));
   CHECK(error.find("DISPLAY") != std::string::npos);
 }
