@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -110,6 +111,7 @@ int sweep_command(const RunOptions& o, int jobs, const std::string& table) {
                                r.wall_seconds);
     }
   };
+  const auto sweep_start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
   for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
@@ -119,9 +121,11 @@ int sweep_command(const RunOptions& o, int jobs, const std::string& table) {
   shaker::write_file_atomic(base / "sweep.csv", shaker::sweep_csv(rows));
   shaker::write_file_atomic(base / "sweep.md", md);
   if (!table.empty()) {
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count();
     std::string header = fmt::format(
-        "<!-- written by `shaker sweep {} -j {} --table {}`{}; shaker {} -->\n", o.scene, jobs, table,
-        o.sets.empty() ? "" : " with --set " + fmt::format("{}", fmt::join(o.sets, " --set ")), shaker::version);
+        "<!-- written by `shaker sweep {} -j {} --table {}`{}; shaker {}; {} points in {:.1f} s wall time on {} cores -->\n",
+        o.scene, jobs, table, o.sets.empty() ? "" : " with --set " + fmt::format("{}", fmt::join(o.sets, " --set ")),
+        shaker::version, points.size(), total, std::thread::hardware_concurrency());
     shaker::write_file_atomic(table, header + md);
   }
   std::cout << md << fmt::format("\nwritten: {}, {}{}\n", (base / "sweep.csv").string(), (base / "sweep.md").string(),

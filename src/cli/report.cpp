@@ -80,14 +80,21 @@ std::string sweep_csv(const std::vector<SweepRow>& rows) {
 
 std::string sweep_markdown(const std::vector<SweepRow>& rows, const std::string& title) {
   std::string out = "# " + title + "\n\n";
-  out += "| run | N | λ | ρ | E* | T* | E_xx* | E_yy* | E_zz* | Γ | collisions (averaging) | per sphere | cycles (eq. + av.) | wall s | status |\n";
-  out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  out += "Steady-state means over whole cycles with blocking standard errors. E_ii* are lab-frame (the paper's);\n"
+         "E_com,xx* is the x energy about the centre-of-mass velocity, which removes the bulk motion with the box.\n"
+         "E*(balance) is the balance model's prediction (docs/theory.md).\n\n";
+  out += "| run | N | λ | ρ | E* | T* | E_xx* | E_yy* | E_zz* | Γ | E_com,xx* | E*(balance) | collisions (averaging) | per sphere | cycles (eq. + av.) | wall s | status |\n";
+  out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& row : rows) {
     const RunResult& r = row.result;
-    out += fmt::format("| {} | {} | {:g} | {:g} | {} | {} | {} | {} | {} | {} | {} | {:.0f} | {} + {} | {:.1f} | {} |\n",
+    const auto th = theory_predictions(r.scene);
+    const std::string balance = th.is_null() || th["balance"]["E_star"].is_null()
+                                    ? "—" : fmt::format("{:.4g}", th["balance"]["E_star"].get<double>());
+    out += fmt::format("| {} | {} | {:g} | {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} | {} + {} | {:.1f} | {} |\n",
                        row.label, r.scene.n, r.scene.amplitude(), r.scene.rho, mean_or_dash(r, "E"),
                        mean_or_dash(r, "T"), mean_or_dash(r, "E_xx"), mean_or_dash(r, "E_yy"),
-                       mean_or_dash(r, "E_zz"), mean_or_dash(r, "Gamma"), r.counts_averaging.pair,
+                       mean_or_dash(r, "E_zz"), mean_or_dash(r, "Gamma"), mean_or_dash(r, "E_com_xx"), balance,
+                       r.counts_averaging.pair,
                        2.0 * r.counts_averaging.pair / r.scene.n, r.equilibration_cycles, r.averaging_cycles,
                        r.wall_seconds, r.status);
   }
