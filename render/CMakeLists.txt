@@ -9,12 +9,7 @@ target_include_directories(shaker_render_loader PUBLIC
 target_link_libraries(shaker_render_loader PUBLIC Eigen3::Eigen PRIVATE ${CMAKE_DL_LIBS})
 set_target_properties(shaker_render_loader PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# src/ is configured before render/, so the engine's `if(TARGET shaker_render_loader)` cannot
-# see the loader yet: link it from here (harmless if the engine also does it later).
-if(TARGET shaker_core)
-  target_link_libraries(shaker_core PRIVATE shaker_render_loader)
-  target_compile_definitions(shaker_core PRIVATE SHAKER_HAVE_RENDER_LOADER)
-endif()
+# render/ is configured before src/: the engine links this loader when the target exists.
 
 # --- the module -------------------------------------------------------------------------------
 # Debian's VTK exports a VTK::mpi target that names MPI::MPI_C, whichever components are asked for.
@@ -67,11 +62,6 @@ set_target_properties(shaker_render PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})   # beside the shaker executable
 # Unresolved symbols are errors now, not at dlopen time.
 target_link_options(shaker_render PRIVATE -Wl,--no-undefined)
-
-# Building `shaker` builds the module it loads at run time.
-if(TARGET shaker)
-  add_dependencies(shaker shaker_render)
-endif()
 
 if(SHAKER_TESTS)
   enable_testing()  # render/ comes before the top level's enable_testing(); ctest must see it

@@ -26,3 +26,6 @@ target_link_libraries(shaker PRIVATE shaker_core shaker_theory_cli CLI11::CLI11)
 # HDF5 1.10 C++ classes rely on implicit copies that g++ 12 flags.
 set_source_files_properties(h5md_writer.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)
 set_target_properties(shaker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+if(TARGET shaker_render)
+  add_dependencies(shaker shaker_render)  # the plugin sits beside the binary, built with it
+endif()

@@ -4,6 +4,8 @@
 // the box displacement, so lab-frame x = position x + observables/box_x at the same time.
 #include <H5Cpp.h>
 
+#include <mutex>
+
 #include <fmt/format.h>
 
 #include "shaker/outputs.hpp"
@@ -12,6 +14,12 @@
 namespace shaker {
 
 namespace {
+
+// Debian's HDF5 is built without thread safety: a sweep's runs share one lock for every call.
+std::mutex& hdf5_lock() {
+  static std::mutex m;
+  return m;
+}
 
 // A time-dependent H5MD element: step, time and value datasets, each extended by one row.
 class Element {
@@ -86,6 +94,7 @@ struct H5mdWriter::Impl {
 };
 
 H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::make_unique<Impl>()) {
+  std::lock_guard lock(hdf5_lock());
   auto& m = *impl_;
   m.path = scene.out_dir / "run.h5";
   m.tmp = scene.out_dir / "run.h5.tmp";
@@ -144,11 +153,15 @@ H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::mak
   string_attribute(params, "scene", scene.source.string());
 }
 
-H5mdWriter::~H5mdWriter() = default;
+H5mdWriter::~H5mdWriter() {
+  std::lock_guard lock(hdf5_lock());
+  impl_.reset();
+}
 
 void H5mdWriter::begin(const RunInfo&) {}
 
 void H5mdWriter::write(const Frame& f) {
+  std::lock_guard lock(hdf5_lock());
   auto& m = *impl_;
   m.buffer.resize(3 * m.n);
   for (long i = 0; i < m.n; ++i) {
@@ -164,6 +177,7 @@ void H5mdWriter::write(const Frame& f) {
 }
 
 void H5mdWriter::observe(const EnergySample& e) {
+  std::lock_guard lock(hdf5_lock());
   auto& m = *impl_;
   const long step = m.samples++;
   m.lab->append(step, e.time, e.lab.data());
@@ -174,6 +188,7 @@ void H5mdWriter::observe(const EnergySample& e) {
 }
 
 void H5mdWriter::end() {
+  std::lock_guard lock(hdf5_lock());
   auto& m = *impl_;
   m.position.reset();
   m.velocity.reset();

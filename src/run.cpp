@@ -139,7 +139,8 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
     sim->positions(pos);
     sim->velocities(vel);
     sim->spins(spin);
-    Frame f{frame_index++, sim->time(), static_cast<long>(std::floor(sim->time())), e, pos, vel, spin};
+    const double t = sim->time();
+    Frame f{frame_index++, t, static_cast<long>(std::floor(t + 1e-9)), e, pos, vel, spin};
     for (FrameSink* s : sinks) s->write(f);
   };
 
@@ -198,8 +199,10 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
   if (!auto_equilibration && scene.equilibration_cycles == 0) begin_averaging(0, sim->counts(), e0);
 
   long k = 0;  // samples taken
-  double next_frame = scene.frames_every > 0 ? scene.frames_every : INFINITY;
-  double next_traj = scene.trajectory_every > 0 ? 0.0 : INFINITY;
+  // Frame times are multiples of their interval (never accumulated sums, which drift).
+  long frames_done = 1, traj_done = 0;
+  auto next_frame = [&] { return scene.frames_every > 0 ? frames_done * scene.frames_every : INFINITY; };
+  auto next_traj = [&] { return scene.trajectory_every > 0 ? traj_done * scene.trajectory_every : INFINITY; };
   try {
     while (phase != Phase::Done) {
       if (hooks.stop && hooks.stop->load()) {
@@ -207,16 +210,16 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
         break;
       }
       const double t_sample = static_cast<double>(k + 1) / spc;
-      const double t_next = std::min({t_sample, next_frame, next_traj});
+      const double t_next = std::min({t_sample, next_frame(), next_traj()});
       sim->run_until(t_next);
       const EnergySample e = sim->energies();
-      if (t_next == next_traj) {
+      if (t_next == next_traj()) {
         emit(trajectory_sinks, e);
-        next_traj += scene.trajectory_every;
+        ++traj_done;
       }
-      if (t_next == next_frame) {
+      if (t_next == next_frame()) {
         emit(picture_sinks, e);
-        next_frame += scene.frames_every;
+        ++frames_done;
       }
       if (t_next != t_sample) continue;
       ++k;
@@ -315,7 +318,8 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
         hooks.progress(p);
       }
     }
-  } catch (const NumericalError& err) {
+  } catch (const std::exception& err) {
+    // A numerical failure, or a sink that cannot write: keep everything measured so far.
     result.status = std::string("failed: ") + err.what();
   }
 

@@ -66,7 +66,7 @@ TEST_CASE("scene errors name the file, the key and the reason", "[scene]") {
   }
 }
 
-TEST_CASE("--set overrides any key and is validated like the file", "[scene]") {
+TEST_CASE("command-line overrides (--set) reach any key and are validated like the file", "[scene]") {
   const auto points = parse_scene("[system]\nN = 100\n", "s.toml", {"system.N=200", "shaker.lambda=0.25", "output.dir=/tmp/x"});
   REQUIRE(points.size() == 1);
   CHECK(points[0].scene.n == 200);
