@@ -1,12 +1,15 @@
 # The engine and its outputs: everything but the command line, so that tests link it too.
 add_library(shaker_core STATIC
   box_motion.cpp
+  charts.cpp
+  csv_table.cpp
   event_loop.cpp
   initial_state.cpp
   outputs.cpp
   h5md_writer.cpp
   render_sinks.cpp
   run.cpp
+  run_plot.cpp
   scene.cpp
   statistics.cpp
 )

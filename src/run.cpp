@@ -10,6 +10,7 @@
 #include "shaker/initial_state.hpp"
 #include "shaker/outputs.hpp"
 #include "shaker/render_sinks.hpp"
+#include "shaker/run_plot.hpp"
 
 namespace shaker {
 
@@ -201,7 +202,12 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
   long k = 0;  // samples taken
   // Frame times are multiples of their interval (never accumulated sums, which drift).
   long frames_done = 1, traj_done = 0;
-  auto next_frame = [&] { return scene.frames_every > 0 ? frames_done * scene.frames_every : INFINITY; };
+  auto next_frame = [&]() -> double {
+    if (scene.frames_every <= 0) return INFINITY;
+    const double t = frames_done * scene.frames_every;
+    // render.frames_until: pictures of the start only; the run itself goes on.
+    return scene.frames_until > 0 && t > scene.frames_until + 1e-9 ? INFINITY : t;
+  };
   auto next_traj = [&] { return scene.trajectory_every > 0 ? traj_done * scene.trajectory_every : INFINITY; };
   try {
     while (phase != Phase::Done) {
@@ -380,6 +386,7 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
   }
   series.close();
   write_run_outputs(result);
+  if (scene.frames_every > 0 && !hooks.skip_render_plugin) plot_energy_fractions(result);
   return result;
 }
 

@@ -229,6 +229,8 @@ const std::vector<Key>& keys() {
     k.push_back(integer("output.profile_bins", &Scene::profile_bins, "32", 2, 100000, "bins of the x-profiles"));
     k.push_back(real("render.frames_every", &Scene::frames_every, "0", 0, 1e9, false,
                      "cycles between rendered frames (0: no pictures, VTK is never loaded)"));
+    k.push_back(real("render.frames_until", &Scene::frames_until, "0", 0, 1e9, false,
+                     "rendered frames only up to this time, in cycles (0: the whole run); the run goes on without pictures"));
     k.push_back({{"render.width", "integer", "1280", "[16, 8192]", "frame width in pixels"},
                  [](Scene& s, const toml::node& v) { s.render.width = static_cast<int>(checked_real(v, 16, 8192, false)); }});
     k.push_back({{"render.height", "integer", "720", "[16, 8192]", "frame height in pixels"},

@@ -67,6 +67,7 @@ struct Scene {
 
   // [render]
   double frames_every = 0;            // cycles; 0: no pictures
+  double frames_until = 0;            // cycles; frames only up to this time (0: the whole run)
   RenderOptions render;
 
   // [debug]
