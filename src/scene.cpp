@@ -238,7 +238,7 @@ const std::vector<Key>& keys() {
     k.push_back(choice("render.gl", [](Scene& s, const std::string& x) { s.render.gl = x; }, "\"egl\"",
                        {"egl", "x", "osmesa"}, "OpenGL backend: EGL without X (default), an X display, or OSMesa"));
     k.push_back(choice("render.colormap", [](Scene& s, const std::string& x) { s.render.colormap = x; },
-                       "\"viridis\"", {"viridis", "plasma", "inferno", "coolwarm", "jet"}, "colour map of kinetic energy"));
+                       "\"viridis\"", {"viridis", "inferno", "coolwarm", "jet", "gray"}, "colour map of kinetic energy"));
     k.push_back(choice("render.energy_frame", [](Scene& s, const std::string& x) { s.render.energy_frame = x; },
                        "\"lab\"", {"lab", "box"}, "kinetic energy for colours: lab velocities or relative to the box"));
     k.push_back({{"render.energy_min", "number", "automatic", "any", "lower end of the colour range"},
