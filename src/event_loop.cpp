@@ -27,7 +27,8 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const InitialState& state
     spin_.resize(n, Vec3::Zero());
   }
   if (config.wall_rule == WallRule::Paper) last_offgoing_.assign(n, 0);
-  events_.assign(n, Event{});
+  bounds_.assign(n, Boundary{});
+  pairs_.assign(n, PairEvent{});
   id_.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) id_[i] = i;
   build_cells();
@@ -59,9 +60,17 @@ void EventLoop<Rule>::build_cells() {
   const std::size_t cells = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
   head_.assign(cells, -1);
   interior_offsets_.clear();
+  for (auto& faces : face_offsets_)
+    for (auto& face : faces) face.clear();
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) interior_offsets_.push_back((dx * nc_[1] + dy) * nc_[2] + dz);
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int offset = (dx * nc_[1] + dy) * nc_[2] + dz;
+        interior_offsets_.push_back(offset);
+        const int d[3] = {dx, dy, dz};
+        for (int dim = 0; dim < 3; ++dim)
+          if (d[dim] != 0) face_offsets_[dim][d[dim] > 0].push_back(offset);
+      }
   next_.assign(spheres_.size(), -1);
   prev_.assign(spheres_.size(), -1);
   const double X = box_.X(now_);
@@ -100,20 +109,13 @@ void EventLoop<Rule>::unlink(std::uint32_t i) {
   if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
 }
 
-// The (up to) 27 cells around `cell`, with the periodic image offset of each as seen from
-// `cell`. Interior cells, the great majority, take a fast path with precomputed offsets.
+// The cells at offsets lo[d]..hi[d] (within -1..1) around `cell`, with the periodic image
+// offset of each as seen from `cell`; cells beyond a wall are left out.
 template <class Rule>
-int EventLoop<Rule>::neighbour_cells(int cell, Neighbours& out) const {
+int EventLoop<Rule>::stencil(int cell, const int lo[3], const int hi[3], Neighbours& out) const {
   const auto c = cell_coords(cell);
-  if (c[0] > 0 && c[0] < nc_[0] - 1 && c[1] > 0 && c[1] < nc_[1] - 1 && c[2] > 0 && c[2] < nc_[2] - 1) {
-    for (int k = 0; k < 27; ++k) {
-      out.cell[k] = cell + interior_offsets_[k];
-      out.shift[k] = Vec3::Zero();
-    }
-    return 27;
-  }
   int n = 0;
-  for (int dx = -1; dx <= 1; ++dx) {
+  for (int dx = lo[0]; dx <= hi[0]; ++dx) {
     int cx = c[0] + dx;
     double sx = 0;
     if (cx < 0 || cx >= nc_[0]) {
@@ -121,7 +123,7 @@ int EventLoop<Rule>::neighbour_cells(int cell, Neighbours& out) const {
       sx = cx < 0 ? -L_ : L_;
       cx = cx < 0 ? nc_[0] - 1 : 0;
     }
-    for (int dy = -1; dy <= 1; ++dy) {
+    for (int dy = lo[1]; dy <= hi[1]; ++dy) {
       int cy = c[1] + dy;
       double sy = 0;
       if (cy < 0 || cy >= nc_[1]) {
@@ -129,7 +131,7 @@ int EventLoop<Rule>::neighbour_cells(int cell, Neighbours& out) const {
         sy = cy < 0 ? -L_ : L_;
         cy = cy < 0 ? nc_[1] - 1 : 0;
       }
-      for (int dz = -1; dz <= 1; ++dz) {
+      for (int dz = lo[2]; dz <= hi[2]; ++dz) {
         int cz = c[2] + dz;
         double sz = 0;
         if (cz < 0 || cz >= nc_[2]) {
@@ -150,17 +152,18 @@ template <class Rule>
 template <class F>
 void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
   Neighbours nb;
-  const int n = neighbour_cells(cell, nb);
+  const int all_lo[3] = {-1, -1, -1}, all_hi[3] = {1, 1, 1};
+  const int n = stencil(cell, all_lo, all_hi, nb);
   for (int k = 0; k < n; ++k)
     for (int j = head_[nb.cell[k]]; j >= 0; j = next_[j]) f(j, nb.shift[k]);
 }
 
+// The next wall contact or cell crossing: per axis, the exit from the cell's interval (whose
+// outer side is the wall's contact plane in an edge cell).
 template <class Rule>
-void EventLoop<Rule>::predict(std::uint32_t i) {
-  advance(spheres_[i]);  // predictions start from the sphere's state now
+void EventLoop<Rule>::predict_boundary(std::uint32_t i) {
   const Sphere& s = spheres_[i];
-  Event best;
-  double t_best = kInf;
+  Boundary best;
   const auto c = cell_coords(s.cell);
   const double X = box_.X(now_);
   for (int d = 0; d < 3; ++d) {
@@ -171,27 +174,32 @@ void EventLoop<Rule>::predict(std::uint32_t i) {
     if (wall_hi) hi = L_ - kRadius;
     const Exit e = d == 0 ? box_.first_exit(s.r.x() - X, s.v.x(), now_, lo, hi)
                           : linear_exit(s.r[d], s.v[d], now_, lo, hi);
-    if (e.time < t_best) {
-      t_best = e.time;
+    if (e.time < best.time) {
+      best.time = e.time;
       best.kind = (e.side < 0 ? wall_lo : wall_hi) ? kWall : kCell;
       best.dim = static_cast<std::int8_t>(d);
       best.side = static_cast<std::int8_t>(e.side);
     }
   }
-  // Pairs: the hot loop, on locals. i's position is imaged instead of each partner's.
-  Neighbours nb;
-  const int cells = neighbour_cells(s.cell, nb);
+  bounds_[i] = best;
+}
+
+// Pair contacts of i with the spheres of the given cells, kept if earlier than pairs_[i]:
+// the hot loop, on locals, written out in components (Eigen's expression templates cost ~3x
+// here). i's position is imaged instead of each partner's.
+template <class Rule>
+void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, int side) {
+  const Sphere& s = spheres_[i];
+  PairEvent& best = pairs_[i];
   const std::int32_t self = static_cast<std::int32_t>(i);
   const double now = now_;
-  const Vec3 vi = s.v;
-  double dt_best = t_best - now;
+  const double vix = s.v.x(), viy = s.v.y(), viz = s.v.z();
+  double dt_best = best.time - now;
   std::int32_t partner = -1;
-  for (int k = 0; k < cells; ++k) {
-    // Written out in components: Eigen's expression templates cost ~3x here.
-    const double rx = s.r.x() - nb.shift[k].x(), ry = s.r.y() - nb.shift[k].y(), rz = s.r.z() - nb.shift[k].z();
-    for (std::int32_t j = head_[nb.cell[k]]; j >= 0; j = next_[j]) {
+  auto scan = [&](int cell, double rx, double ry, double rz) {
+    for (std::int32_t j = head_[cell]; j >= 0; j = next_[j]) {
       const Sphere& b = spheres_[j];
-      const double vx = vi.x() - b.v.x(), vy = vi.y() - b.v.y(), vz = vi.z() - b.v.z();
+      const double vx = vix - b.v.x(), vy = viy - b.v.y(), vz = viz - b.v.z();
       const double lag = now - b.t;
       const double dx = rx - (b.r.x() + b.v.x() * lag), dy = ry - (b.r.y() + b.v.y() * lag),
                    dz = rz - (b.r.z() + b.v.z() * lag);
@@ -207,15 +215,28 @@ void EventLoop<Rule>::predict(std::uint32_t i) {
         partner = j;
       }
     }
+  };
+  if (interior(cell_coords(s.cell))) {
+    const auto& offsets = whole_stencil ? interior_offsets_ : face_offsets_[dim][side > 0];
+    for (int offset : offsets) scan(s.cell + offset, s.r.x(), s.r.y(), s.r.z());
+  } else {
+    int lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+    if (!whole_stencil) lo[dim] = hi[dim] = side;  // the face just entered
+    Neighbours nb;
+    const int cells = stencil(s.cell, lo, hi, nb);
+    for (int k = 0; k < cells; ++k)
+      scan(nb.cell[k], s.r.x() - nb.shift[k].x(), s.r.y() - nb.shift[k].y(), s.r.z() - nb.shift[k].z());
   }
-  if (partner >= 0) {
-    t_best = now + dt_best;
-    best.kind = kPair;
-    best.partner = partner;
-    best.partner_count = spheres_[partner].count;
-  }
-  events_[i] = best;
-  queue_.update(i, t_best);
+  if (partner >= 0) best = {now + dt_best, partner, spheres_[partner].count};
+}
+
+template <class Rule>
+void EventLoop<Rule>::predict(std::uint32_t i) {
+  advance(spheres_[i]);  // predictions start from the sphere's state now
+  predict_boundary(i);
+  pairs_[i] = PairEvent{};
+  scan_pairs(i, true);
+  schedule(i);
 }
 
 // The event loop: take the earliest event, check it is still valid, carry it out, and
@@ -226,19 +247,22 @@ void EventLoop<Rule>::run_until(double t_abs) {
   while (queue_.top_time() < t_end) {
     const std::uint32_t i = queue_.top();
     now_ = std::max(now_, queue_.top_time());
-    const Event e = events_[i];
-    switch (e.kind) {
-      case kPair:
-        if (spheres_[e.partner].count != e.partner_count) {
-          ++counts_.stale;
-          predict(i);
-        } else {
-          collide_pair(i, e);
-        }
-        break;
-      case kWall: collide_wall(i, e); break;
-      case kCell: cross_cell(i, e); break;
-      case kNone: predict(i); break;
+    const PairEvent& p = pairs_[i];
+    if (p.time <= bounds_[i].time) {
+      if (p.partner >= 0 && spheres_[p.partner].count == p.partner_count) {
+        collide_pair(i, static_cast<std::uint32_t>(p.partner));
+      } else {
+        // The partner has changed course since: look again (the boundary event still holds).
+        ++counts_.stale;
+        advance(spheres_[i]);
+        pairs_[i] = PairEvent{};
+        scan_pairs(i, true);
+        schedule(i);
+      }
+    } else if (bounds_[i].kind == kWall) {
+      collide_wall(i, bounds_[i].dim, bounds_[i].side);
+    } else {
+      cross_cell(i, bounds_[i].dim, bounds_[i].side);
     }
     if (++events_since_reorder_ > kReorderEventsPerSphere * spheres_.size()) reorder();
     // Inelastic collapse: events pile up at one instant.
@@ -257,8 +281,7 @@ void EventLoop<Rule>::run_until(double t_abs) {
 }
 
 template <class Rule>
-void EventLoop<Rule>::collide_pair(std::uint32_t i, const Event& e) {
-  const std::uint32_t j = static_cast<std::uint32_t>(e.partner);
+void EventLoop<Rule>::collide_pair(std::uint32_t i, std::uint32_t j) {
   Sphere& a = spheres_[i];
   Sphere& b = spheres_[j];
   advance(a);
@@ -291,20 +314,20 @@ void EventLoop<Rule>::collide_pair(std::uint32_t i, const Event& e) {
 }
 
 template <class Rule>
-void EventLoop<Rule>::collide_wall(std::uint32_t i, const Event& e) {
+void EventLoop<Rule>::collide_wall(std::uint32_t i, int dim, int side) {
   Sphere& s = spheres_[i];
   advance(s);
   Vec3 n = Vec3::Zero();
-  n[e.dim] = e.side < 0 ? 1.0 : -1.0;        // inward normal
+  n[dim] = side < 0 ? 1.0 : -1.0;        // inward normal
   const Vec3 W(box_.V(now_), 0.0, 0.0);       // every wall moves with the box along x
   if ((s.v - W).dot(n) < 0) {                 // approaching (not at a turning-point graze)
     const double before = s.v.squaredNorm() + (Rule::has_spin ? 0.25 * rule_.r.q * spin_[i].squaredNorm() : 0.0);
-    const bool x_wall = e.dim == 0;
+    const bool x_wall = dim == 0;
     const bool oncoming = x_wall && W.dot(n) > 0;
     bool done = false;
     if (x_wall && !last_offgoing_.empty()) {
       // Paper's rule (3c) for a sphere struck again by the wall that last hit it off-going.
-      if (oncoming && last_offgoing_[i] == e.side) {
+      if (oncoming && last_offgoing_[i] == side) {
         const double eps_w = rule_.r.eps_w;
         const double vx = eps_w * s.v.x() + (1.0 + eps_w) * W.x();
         if ((vx - W.x()) * n.x() > 0) {
@@ -313,14 +336,14 @@ void EventLoop<Rule>::collide_wall(std::uint32_t i, const Event& e) {
           done = true;
         }
       }
-      last_offgoing_[i] = (!done && !oncoming && W.dot(n) < 0) ? e.side : 0;
+      last_offgoing_[i] = (!done && !oncoming && W.dot(n) < 0) ? side : 0;
     }
     if (!done) {
       if constexpr (Rule::has_spin) rule_.wall(s.v, spin_[i], n, W, rule_.r.eps_w);
       else rule_.wall(s.v, n, W, rule_.r.eps_w);
     }
     if (x_wall) {
-      ++(e.side < 0 ? counts_.wall_x_low : counts_.wall_x_high);
+      ++(side < 0 ? counts_.wall_x_low : counts_.wall_x_high);
       if (oncoming) ++counts_.oncoming;
       else if (W.dot(n) < 0) ++counts_.offgoing;
     } else {
@@ -335,23 +358,34 @@ void EventLoop<Rule>::collide_wall(std::uint32_t i, const Event& e) {
   if (config_.check_overlaps) check_sphere(i);
 }
 
+// The trajectory is unchanged: a still-valid pair prediction stands, and only the face of
+// cells just come into reach needs looking at.
 template <class Rule>
-void EventLoop<Rule>::cross_cell(std::uint32_t i, const Event& e) {
+void EventLoop<Rule>::cross_cell(std::uint32_t i, int dim, int side) {
   Sphere& s = spheres_[i];
   advance(s);
   auto c = cell_coords(s.cell);
-  c[e.dim] += e.side;
-  if (c[e.dim] < 0) {
-    c[e.dim] = nc_[e.dim] - 1;
-    s.r[e.dim] += L_;
-  } else if (c[e.dim] >= nc_[e.dim]) {
-    c[e.dim] = 0;
-    s.r[e.dim] -= L_;
+  c[dim] += side;
+  if (c[dim] < 0) {
+    c[dim] = nc_[dim] - 1;
+    s.r[dim] += L_;
+  } else if (c[dim] >= nc_[dim]) {
+    c[dim] = 0;
+    s.r[dim] -= L_;
   }
   unlink(i);
   link(i, cell_index(c));
   ++counts_.cell_crossings;
-  predict(i);
+  predict_boundary(i);
+  const PairEvent& p = pairs_[i];
+  const bool valid = p.partner < 0 || spheres_[p.partner].count == p.partner_count;
+  if (valid) {
+    scan_pairs(i, false, dim, side);
+  } else {
+    pairs_[i] = PairEvent{};
+    scan_pairs(i, true);
+  }
+  schedule(i);
 }
 
 template <class Rule>

@@ -57,18 +57,29 @@ class EventLoop final : public Simulation {
     std::uint32_t count; // velocity changes so far (invalidates partners' predictions)
     std::int32_t cell;
   };
-  enum Kind : std::uint8_t { kNone, kPair, kWall, kCell };
-  struct Event {
-    std::int32_t partner = -1;
-    std::uint32_t partner_count = 0;
-    Kind kind = kNone;
+  // Each sphere has two predictions, and the queue holds the earlier: its next wall contact
+  // or cell crossing, and its next pair contact. Keeping them apart lets a cell crossing keep
+  // a still-valid pair prediction and look only at the cells it brings into reach.
+  enum Kind : std::uint8_t { kWall, kCell };
+  struct Boundary {
+    double time = kInf;
+    Kind kind = kCell;
     std::int8_t dim = 0, side = 0;
+  };
+  struct PairEvent {
+    double time = kInf;
+    std::int32_t partner = -1;        // -1: none within reach
+    std::uint32_t partner_count = 0;  // the partner's count when predicted
   };
 
   // Geometry and cells.
   void build_cells();
   std::array<int, 3> cell_coords(int cell) const {
     return {cell / (nc_[1] * nc_[2]), (cell / nc_[2]) % nc_[1], cell % nc_[2]};
+  }
+  // Not on the grid's surface: its 27 neighbours need no wrap, no clipping and no images.
+  bool interior(const std::array<int, 3>& c) const {
+    return c[0] > 0 && c[0] < nc_[0] - 1 && c[1] > 0 && c[1] < nc_[1] - 1 && c[2] > 0 && c[2] < nc_[2] - 1;
   }
   int cell_index(const std::array<int, 3>& c) const { return (c[0] * nc_[1] + c[1]) * nc_[2] + c[2]; }
   int cell_of(const Vec3& box_position) const;
@@ -78,7 +89,7 @@ class EventLoop final : public Simulation {
     int cell[27];
     Vec3 shift[27];
   };
-  int neighbour_cells(int cell, Neighbours& out) const;
+  int stencil(int cell, const int lo[3], const int hi[3], Neighbours& out) const;
   template <class F> void for_each_neighbour(int cell, F&& f) const;
 
   // Events.
@@ -86,10 +97,14 @@ class EventLoop final : public Simulation {
     s.r += s.v * (now_ - s.t);
     s.t = now_;
   }
-  void predict(std::uint32_t i);
-  void collide_pair(std::uint32_t i, const Event& e);
-  void collide_wall(std::uint32_t i, const Event& e);
-  void cross_cell(std::uint32_t i, const Event& e);
+  void predict(std::uint32_t i);  // both predictions from scratch
+  void predict_boundary(std::uint32_t i);
+  // Pair contacts with the 27 surrounding cells, or only the face (dim, side) just entered.
+  void scan_pairs(std::uint32_t i, bool whole_stencil, int dim = 0, int side = 0);
+  void schedule(std::uint32_t i) { queue_.update(i, std::min(bounds_[i].time, pairs_[i].time)); }
+  void collide_pair(std::uint32_t i, std::uint32_t j);
+  void collide_wall(std::uint32_t i, int dim, int side);
+  void cross_cell(std::uint32_t i, int dim, int side);
   void check_sphere(std::uint32_t i) const;
   void rebase();
   void reorder();
@@ -104,13 +119,15 @@ class EventLoop final : public Simulation {
   std::vector<Sphere> spheres_;          // in cell order (see reorder()), not in id order
   std::vector<std::uint32_t> id_;        // slot -> the sphere's id (its index in the scene)
   std::vector<Vec3> spin_;               // angular velocities, rough spheres only
-  std::vector<Event> events_;
+  std::vector<Boundary> bounds_;
+  std::vector<PairEvent> pairs_;
   std::vector<std::int8_t> last_offgoing_;  // paper wall rule: x-wall side of the last hit if off-going
   EventQueue queue_;
   int nc_[3];
   double cell_side_[3];
   std::vector<std::int32_t> head_, next_, prev_;
   std::vector<int> interior_offsets_;  // linear index offsets of the 27 cells around an interior one
+  std::vector<int> face_offsets_[3][2];  // the 9 of them on the face (dim, side -/+)
   double now_ = 0;
   long origin_ = 0;  // whole cycles removed from every time by rebase()
   CollisionCounts counts_;
