@@ -33,7 +33,6 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const InitialState& state
   for (std::uint32_t i = 0; i < n; ++i) id_[i] = i;
   build_cells();
   queue_.reset(n);
-  queue_.build(std::vector<double>(n, kInf));
   reorder();
 }
 

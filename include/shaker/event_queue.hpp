@@ -1,7 +1,9 @@
 #pragma once
-// One pending event per sphere, ordered by time in an indexed binary min-heap: the sphere's
-// slot is updated in place when its event is re-predicted, so no stale copies accumulate.
+// One pending event per sphere, ordered by time in an indexed 4-ary min-heap. Each heap entry
+// carries its time, so sifting reads one contiguous array; a sphere's slot is updated in place
+// when its event is re-predicted, so no stale copies accumulate.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace shaker {
@@ -9,60 +11,64 @@ namespace shaker {
 class EventQueue {
  public:
   void reset(std::size_t n) {
-    time_.assign(n, 0.0);
     heap_.resize(n);
     slot_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) heap_[i] = slot_[i] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      heap_[i] = {std::numeric_limits<double>::infinity(), static_cast<std::uint32_t>(i)};
+      slot_[i] = static_cast<std::uint32_t>(i);
+    }
   }
-  // Sets every time at once and heapifies in O(n).
-  void build(const std::vector<double>& times) {
-    time_ = times;
-    for (std::size_t k = heap_.size() / 2; k-- > 0;) sift_down(k);
-  }
-  std::uint32_t top() const { return heap_[0]; }
-  double top_time() const { return time_[heap_[0]]; }
-  double time(std::uint32_t i) const { return time_[i]; }
+  std::uint32_t top() const { return heap_[0].id; }
+  double top_time() const { return heap_[0].time; }
+  double time(std::uint32_t i) const { return heap_[slot_[i]].time; }
   void update(std::uint32_t i, double t) {
-    const double old = time_[i];
-    time_[i] = t;
-    if (t < old) sift_up(slot_[i]);
-    else sift_down(slot_[i]);
+    const std::size_t k = slot_[i];
+    const double old = heap_[k].time;
+    heap_[k].time = t;
+    if (t < old) sift_up(k);
+    else sift_down(k);
   }
 
  private:
-  bool less(std::uint32_t a, std::uint32_t b) const {
-    return time_[a] < time_[b] || (time_[a] == time_[b] && a < b);
-  }
-  void place(std::size_t k, std::uint32_t i) {
-    heap_[k] = i;
-    slot_[i] = static_cast<std::uint32_t>(k);
+  static constexpr std::size_t kArity = 4;
+  struct Entry {
+    double time;
+    std::uint32_t id;
+  };
+  // Ties go to the lower id, so the order of events never depends on the heap's history.
+  static bool less(const Entry& a, const Entry& b) { return a.time < b.time || (a.time == b.time && a.id < b.id); }
+  void place(std::size_t k, const Entry& e) {
+    heap_[k] = e;
+    slot_[e.id] = static_cast<std::uint32_t>(k);
   }
   void sift_up(std::size_t k) {
-    const std::uint32_t i = heap_[k];
+    const Entry e = heap_[k];
     while (k > 0) {
-      const std::size_t parent = (k - 1) / 2;
-      if (!less(i, heap_[parent])) break;
+      const std::size_t parent = (k - 1) / kArity;
+      if (!less(e, heap_[parent])) break;
       place(k, heap_[parent]);
       k = parent;
     }
-    place(k, i);
+    place(k, e);
   }
   void sift_down(std::size_t k) {
-    const std::uint32_t i = heap_[k];
+    const Entry e = heap_[k];
     const std::size_t n = heap_.size();
     for (;;) {
-      std::size_t child = 2 * k + 1;
-      if (child >= n) break;
-      if (child + 1 < n && less(heap_[child + 1], heap_[child])) ++child;
-      if (!less(heap_[child], i)) break;
-      place(k, heap_[child]);
-      k = child;
+      const std::size_t first = kArity * k + 1;
+      if (first >= n) break;
+      std::size_t best = first;
+      const std::size_t last = std::min(first + kArity, n);
+      for (std::size_t c = first + 1; c < last; ++c)
+        if (less(heap_[c], heap_[best])) best = c;
+      if (!less(heap_[best], e)) break;
+      place(k, heap_[best]);
+      k = best;
     }
-    place(k, i);
+    place(k, e);
   }
 
-  std::vector<double> time_;
-  std::vector<std::uint32_t> heap_;  // heap order -> sphere
+  std::vector<Entry> heap_;          // heap order
   std::vector<std::uint32_t> slot_;  // sphere -> heap position
 };
 
