@@ -479,6 +479,33 @@ void EventLoop<Rule>::reorder() {
   resynchronise();
 }
 
+// The new law's phase is chosen so that the box does not jump: X(now) stays where it is when
+// the new amplitude can reach it (else the box is re-centred, as if the motion restarted).
+template <class Rule>
+void EventLoop<Rule>::set_shaker(ShakerLaw law, double lambda) {
+  if (periodic_[0] && law != ShakerLaw::None && lambda != 0.0)
+    throw std::invalid_argument("a periodic x axis needs a box that does not move");
+  for (Sphere& s : spheres_) advance(s);
+  const double X_now = box_.X(now_);
+  // Box-frame positions are kept: lab positions shift with the change of X(now).
+  BoxMotion next(law, lambda, 0.0);
+  double phase = 0.0;
+  if (law == ShakerLaw::Sawtooth && lambda > 0 && std::abs(X_now) <= lambda) {
+    // On the rising branch: 4 lambda s = X, s in [-1/4, 1/4] (mod 1).
+    phase = X_now / (4.0 * lambda) - (now_ - std::floor(now_));
+  } else if (law == ShakerLaw::Sine && lambda > 0 && std::abs(X_now) <= lambda) {
+    phase = std::asin(X_now / lambda) / (2.0 * M_PI) - (now_ - std::floor(now_));
+  }
+  next = BoxMotion(law, lambda, phase);
+  const double shift = next.X(now_) - X_now;
+  for (Sphere& s : spheres_) s.r.x() += shift;
+  box_ = next;
+  config_.law = law;
+  config_.lambda = lambda;
+  config_.phase = phase - std::floor(phase);
+  resynchronise();
+}
+
 template <class Rule>
 EnergySample EventLoop<Rule>::energies() const {
   EnergySample e;

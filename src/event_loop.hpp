@@ -38,7 +38,11 @@ class EventLoop final : public Simulation {
   const CollisionCounts& counts() const override { return counts_; }
   const Accumulators& accumulators() const override { return sums_; }
   double min_pair_distance() const override;
-  void set_restitution(const Restitution& r) override { rule_.r = r; }
+  void set_restitution(const Restitution& r) override {
+    rule_.r = r;
+    config_.restitution = r;
+  }
+  void set_shaker(ShakerLaw law, double lambda) override;
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();

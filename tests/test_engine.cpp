@@ -200,3 +200,38 @@ TEST_CASE("time is rebased without losing the wall phase over long runs", "[engi
   CHECK(sim->box().X(sim->time() - std::floor(sim->time())) == Approx(1.0));
   CHECK(sim->energies().box_x == Approx(1.0).margin(1e-12));
 }
+
+TEST_CASE("the shaker can be changed mid-run without the box jumping", "[engine]") {
+  auto sim = simulation_from(R"(
+    [system]
+    N = 200
+    rho = 0.4
+    eps = 0.8
+    [shaker]
+    lambda = 1.0
+    [debug]
+    check_overlaps = true
+  )");
+  sim->run_until(20.1);  // on the falling branch of the saw-tooth: X = 1.6 - ... inside [-1, 1]
+  const double X_before = sim->energies().box_x;
+  sim->set_shaker(ShakerLaw::Sawtooth, 0.5);
+  CHECK(sim->energies().box_x == Approx(X_before).margin(1e-12));
+  REQUIRE_NOTHROW(sim->run_until(30.0));
+  // Stopping the shaker: a freely cooling gas, whose energy only falls.
+  sim->set_shaker(ShakerLaw::None, 0.0);
+  double previous = sim->energies().total();
+  for (int k = 1; k <= 10; ++k) {
+    sim->run_until(30.0 + k);
+    const double now = sim->energies().total();
+    CHECK(now < previous);
+    previous = now;
+  }
+  CHECK_THROWS_AS(simulation_from(R"(
+    [system]
+    N = 200
+    rho = 0.4
+    x_boundary = "periodic"
+    [shaker]
+    law = "none"
+  )")->set_shaker(ShakerLaw::Sawtooth, 1.0), std::invalid_argument);
+}

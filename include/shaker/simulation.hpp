@@ -79,6 +79,10 @@ class Simulation {
   virtual double min_pair_distance() const = 0;
   // Changes restitution coefficients from now on (the event queue stays valid).
   virtual void set_restitution(const Restitution& r) = 0;
+  // Changes the shaker from now on; the box keeps its current position and every wall and
+  // crossing event is predicted afresh. Throws std::invalid_argument if the change is
+  // impossible (a moving shaker with a periodic x axis).
+  virtual void set_shaker(ShakerLaw law, double lambda) = 0;
 };
 
 std::unique_ptr<Simulation> make_simulation(const SystemConfig& config, const InitialState& state);
