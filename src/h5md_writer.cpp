@@ -151,6 +151,14 @@ H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::mak
                              std::pair{"q", scene.restitution.q}, std::pair{"phase", scene.phase}})
     params.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_DOUBLE, &value);
   string_attribute(params, "scene", scene.source.string());
+  // What `shaker render` needs to redraw the frames without the scene: the box's law of motion
+  // (lab-frame x = position x + X(t)), the run's name and its boundaries.
+  string_attribute(params, "name", scene.name);
+  string_attribute(params, "law", scene.law == ShakerLaw::Sawtooth ? "sawtooth" : scene.law == ShakerLaw::Sine ? "sine" : "none");
+  string_attribute(params, "x_boundary", scene.x_boundary);
+  string_attribute(params, "lateral", scene.lateral);
+  for (auto [name, value] : {std::pair{"samples_per_cycle", scene.samples_per_cycle}, std::pair{"rough", info.rough ? 1 : 0}})
+    params.createAttribute(name, H5::PredType::NATIVE_INT, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_INT, &value);
 }
 
 H5mdWriter::~H5mdWriter() {

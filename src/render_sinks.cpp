@@ -14,6 +14,16 @@ int render_plugin_loads() {
 #endif
 }
 
+std::unique_ptr<FrameSink> make_render_sink(const RenderOptions& options, std::string& error) {
+#ifdef SHAKER_HAVE_RENDER_LOADER
+  return load_render_sink(options, error);
+#else
+  (void)options;
+  error = "this build of shaker has no render plugin (configure with -DSHAKER_RENDER=ON and VTK 9.1)";
+  return nullptr;
+#endif
+}
+
 std::unique_ptr<FrameSink> make_picture_sink(const Scene& scene) {
 #ifdef SHAKER_HAVE_RENDER_LOADER
   RenderOptions options = scene.render;

@@ -1,0 +1,121 @@
+#include "shaker/h5md_reader.hpp"
+
+#include <H5Cpp.h>
+
+#include <fmt/format.h>
+
+namespace shaker {
+
+namespace {
+
+// H5Lexists fails on a path whose parent is missing: test each prefix in turn.
+bool path_exists(const H5::H5File& file, const std::string& path) {
+  for (std::size_t slash = path.find('/'); ; slash = path.find('/', slash + 1)) {
+    if (!file.nameExists(path.substr(0, slash))) return false;
+    if (slash == std::string::npos) return true;
+  }
+}
+
+bool has_attribute(const H5::Group& g, const std::string& name) { return g.attrExists(name); }
+
+double real_attribute(const H5::Group& g, const std::string& name, double fallback) {
+  if (!has_attribute(g, name)) return fallback;
+  double value = fallback;
+  g.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &value);
+  return value;
+}
+
+std::string string_attribute(const H5::Group& g, const std::string& name, const std::string& fallback) {
+  if (!has_attribute(g, name)) return fallback;
+  H5::Attribute attribute = g.openAttribute(name);
+  std::string value;
+  attribute.read(attribute.getStrType(), value);
+  return value;
+}
+
+}  // namespace
+
+struct H5mdReader::Impl {
+  std::filesystem::path path;
+  H5::H5File file;
+  StoredRunInfo run;
+  H5::DataSet position, velocity, spin;
+  bool has_spin = false;
+
+  void read_rows(H5::DataSet& set, std::size_t k, std::vector<Vec3>& out) const {
+    H5::DataSpace space = set.getSpace();
+    hsize_t dims[3] = {0, 0, 0};
+    if (space.getSimpleExtentNdims() != 3) throw std::runtime_error("a particle dataset is not [frames][N][3]");
+    space.getSimpleExtentDims(dims);
+    if (k >= dims[0]) throw std::runtime_error(fmt::format("frame {} of {} does not exist", k, dims[0]));
+    const hsize_t offset[3] = {k, 0, 0}, count[3] = {1, dims[1], 3};
+    space.selectHyperslab(H5S_SELECT_SET, count, offset);
+    H5::DataSpace memory(3, count);
+    out.resize(dims[1]);
+    set.read(out.front().data(), H5::PredType::NATIVE_DOUBLE, memory, space);
+  }
+};
+
+H5mdReader::H5mdReader(const std::filesystem::path& run_h5) : impl_(std::make_unique<Impl>()) {
+  auto& m = *impl_;
+  m.path = run_h5;
+  H5::Exception::dontPrint();
+  if (!std::filesystem::exists(run_h5)) throw std::runtime_error(fmt::format("'{}' does not exist", run_h5.string()));
+  try {
+    m.file = H5::H5File(run_h5.string(), H5F_ACC_RDONLY);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("'{}' is not a readable HDF5 file: {}", run_h5.string(), e.getDetailMsg()));
+  }
+  try {
+    if (!path_exists(m.file, "parameters") || !path_exists(m.file, "particles/all/position/value"))
+      throw std::runtime_error("it has no /parameters group or no particles/all/position (not written by shaker?)");
+    const H5::Group params = m.file.openGroup("parameters");
+    auto& info = m.run.info;
+    info.n = static_cast<int>(real_attribute(params, "N", 0));
+    info.box_side = real_attribute(params, "L", 0);
+    info.lambda = real_attribute(params, "lambda", 0);
+    info.inertia_q = real_attribute(params, "q", 0.4);
+    info.scene_name = string_attribute(params, "name", run_h5.parent_path().filename().string());
+    info.out_dir = run_h5.parent_path();
+    info.periodic_x = string_attribute(params, "x_boundary", "walls") == "periodic";
+    info.periodic_yz = string_attribute(params, "lateral", "walls") == "periodic";
+    const std::string law = string_attribute(params, "law", "sawtooth");  // files before the attribute: saw-tooth
+    m.run.law = law == "sine" ? ShakerLaw::Sine : law == "none" ? ShakerLaw::None : ShakerLaw::Sawtooth;
+    m.run.phase = real_attribute(params, "phase", 0);
+    if (info.n <= 0 || info.box_side <= 0) throw std::runtime_error("/parameters lacks N or L");
+
+    m.position = m.file.openDataSet("particles/all/position/value");
+    m.velocity = m.file.openDataSet("particles/all/velocity/value");
+    m.has_spin = path_exists(m.file, "particles/all/angular_velocity/value");
+    if (m.has_spin) m.spin = m.file.openDataSet("particles/all/angular_velocity/value");
+    info.rough = m.has_spin;
+
+    H5::DataSet times = m.file.openDataSet("particles/all/position/time");
+    hsize_t frames = 0;
+    times.getSpace().getSimpleExtentDims(&frames);
+    m.run.frame_times.resize(frames);
+    if (frames > 0) times.read(m.run.frame_times.data(), H5::PredType::NATIVE_DOUBLE);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("'{}': {}", run_h5.string(), e.getDetailMsg()));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("'{}': {}", run_h5.string(), e.what()));
+  }
+}
+
+H5mdReader::~H5mdReader() = default;
+
+const StoredRunInfo& H5mdReader::run() const { return impl_->run; }
+
+void H5mdReader::read_frame(std::size_t k, std::vector<Vec3>& position, std::vector<Vec3>& velocity,
+                            std::vector<Vec3>& spin) const {
+  try {
+    impl_->read_rows(impl_->position, k, position);
+    impl_->read_rows(impl_->velocity, k, velocity);
+    if (impl_->has_spin) impl_->read_rows(impl_->spin, k, spin);
+    else spin.clear();
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("'{}' frame {}: {}", impl_->path.string(), k, e.getDetailMsg()));
+  }
+}
+
+}  // namespace shaker
