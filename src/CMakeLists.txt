@@ -6,6 +6,7 @@ add_library(shaker_core STATIC
   event_loop.cpp
   initial_state.cpp
   outputs.cpp
+  h5md_reader.cpp
   h5md_writer.cpp
   render_sinks.cpp
   run.cpp
@@ -24,10 +25,21 @@ if(TARGET shaker_render_loader)
   target_compile_definitions(shaker_core PRIVATE SHAKER_HAVE_RENDER_LOADER)
 endif()
 
-add_executable(shaker cli/main.cpp cli/report.cpp)
+add_executable(shaker
+  cli/main.cpp
+  cli/report.cpp
+  cli/render_command.cpp
+  cli/figure_command.cpp
+  figures/figures.cpp
+  figures/figure_runs.cpp
+  figures/fig_equilibration.cpp
+  figures/fig_energy_theory.cpp
+  figures/fig_equipartition_ratio.cpp
+  figures/fig_velocity_distributions.cpp)
 target_link_libraries(shaker PRIVATE shaker_core shaker_theory_cli CLI11::CLI11)
+target_include_directories(shaker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # figures/ beside cli/
 # HDF5 1.10 C++ classes rely on implicit copies that g++ 12 flags.
-set_source_files_properties(h5md_writer.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)
+set_source_files_properties(h5md_writer.cpp h5md_reader.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)
 set_target_properties(shaker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 if(TARGET shaker_render)
   add_dependencies(shaker shaker_render)  # the plugin sits beside the binary, built with it

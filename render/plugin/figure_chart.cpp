@@ -97,6 +97,24 @@ void place_legend(vtkChartXY* chart, const ChartSpec& spec) {
   chart->GetLegend()->SetVerticalAlignment(best < 2 ? vtkChartLegend::TOP : vtkChartLegend::BOTTOM);
 }
 
+// Fixes an axis to the data's range plus a margin of 4% a side (in decades on a log axis), so
+// that no marker or error bar sits on the frame; VTK's automatic range fits the data exactly.
+void fit_axis(vtkAxis* axis, const std::vector<double>& values, bool log) {
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (double v : values)
+    if (std::isfinite(v) && (!log || v > 0)) low = std::min(low, v), high = std::max(high, v);
+  if (!(low <= high)) return;  // no data: leave VTK's default
+  if (log) {
+    const double a = std::log10(low), b = std::log10(high), margin = b > a ? 0.04 * (b - a) : 0.1;
+    low = std::pow(10.0, a - margin), high = std::pow(10.0, b + margin);
+  } else {
+    const double margin = high > low ? 0.04 * (high - low) : std::max(0.1 * std::abs(low), 0.5);
+    low -= margin, high += margin;
+  }
+  axis->SetBehavior(vtkAxis::FIXED);
+  axis->SetUnscaledRange(low, high);
+}
+
 }  // namespace
 
 std::array<double, 3> series_rgb(std::size_t i) {
@@ -154,6 +172,17 @@ void build_panel(Panel& panel, const ChartSpec& spec) {
       if (std::isfinite(x) && (!spec.log_x || x > 0)) x_min = std::min(x_min, x), x_max = std::max(x_max, x);
   const double span = x_max > x_min ? (spec.log_x ? std::log10(x_max / x_min) : x_max - x_min) : 1.0;
   const double cap = spec.log_x ? std::pow(10.0, 0.006 * span) : 0.006 * span;
+  std::vector<double> xs, ys;
+  for (const auto& series : spec.series) {
+    xs.insert(xs.end(), series.x.begin(), series.x.end());
+    for (std::size_t k = 0; k < series.y.size(); ++k) {
+      const double e = k < series.yerr.size() ? series.yerr[k] : 0.0;
+      ys.push_back(series.y[k] - e);
+      ys.push_back(series.y[k] + e);
+    }
+  }
+  fit_axis(x_axis, xs, spec.log_x);
+  fit_axis(y_axis, ys, spec.log_y);
 
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
     const Series& series = spec.series[i];

@@ -13,6 +13,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "figure_command.hpp"
+#include "render_command.hpp"
 #include "report.hpp"
 #include "shaker/outputs.hpp"
 #include "shaker/theory_command.hpp"
@@ -168,6 +170,8 @@ int main(int argc, char** argv) {
   keys->add_flag("--markdown", markdown, "as a Markdown table (docs/scenes.md)");
 
   shaker::add_theory_command(app);
+  CLI::App* render = shaker::add_render_command(app);
+  CLI::App* figure = shaker::add_figure_command(app);
 
   try {
     app.parse(argc, argv);
@@ -179,6 +183,8 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(run_opts);
     if (*sweep) return sweep_command(sweep_opts, jobs, table);
+    if (*render) return shaker::run_render_command();
+    if (*figure) return shaker::run_figure_command(stop_requested);
     if (*keys) {
       print_keys(markdown);
       return 0;

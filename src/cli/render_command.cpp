@@ -1,0 +1,138 @@
+#include "render_command.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "shaker/h5md_reader.hpp"
+#include "shaker/render_sinks.hpp"
+#include "shaker/run_plot.hpp"
+
+namespace shaker {
+
+namespace {
+
+struct RenderCommandOptions {
+  std::string run_dir;
+  RenderOptions render;
+  bool no_chart = false;
+  long every = 1;
+  std::string frames_dir;
+};
+
+RenderCommandOptions& options() {
+  static RenderCommandOptions o;
+  return o;
+}
+
+// The energies a run would have sampled at this instant, from the stored state.
+EnergySample energies_of(const StoredRunInfo& run, const BoxMotion& box, double t, const std::vector<Vec3>& velocity,
+                         const std::vector<Vec3>& spin) {
+  EnergySample e;
+  e.time = t;
+  e.box_x = box.X(t);
+  e.box_v = box.V(t);
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& v : velocity) mean += v;
+  mean /= static_cast<double>(velocity.size());
+  const Vec3 box_velocity(e.box_v, 0, 0);
+  for (const Vec3& v : velocity) {
+    e.lab += 0.5 * v.cwiseProduct(v);
+    e.box += 0.5 * (v - box_velocity).cwiseProduct(v - box_velocity);
+    e.com += 0.5 * (v - mean).cwiseProduct(v - mean);
+  }
+  const double inertia = run.info.inertia_q * run.info.radius * run.info.radius;
+  for (const Vec3& w : spin) e.rot += 0.5 * inertia * w.cwiseProduct(w);
+  const double n = static_cast<double>(velocity.size());
+  e.lab /= n;
+  e.box /= n;
+  e.com /= n;
+  if (!spin.empty()) e.rot /= n;
+  return e;
+}
+
+}  // namespace
+
+CLI::App* add_render_command(CLI::App& app) {
+  auto& o = options();
+  CLI::App* cmd = app.add_subcommand("render", "draw the frames of a stored run (its run.h5) again, without simulating");
+  cmd->add_option("run_dir", o.run_dir, "a run's output folder, e.g. out/demo (needs run.h5 with particle frames)")->required();
+  cmd->add_option("--width", o.render.width, "frame width in pixels")->check(CLI::Range(16, 8192));
+  cmd->add_option("--height", o.render.height, "frame height in pixels")->check(CLI::Range(16, 8192));
+  cmd->add_option("--gl", o.render.gl, "OpenGL backend: egl (no X), x, osmesa")->check(CLI::IsMember({"egl", "x", "osmesa", "auto"}));
+  cmd->add_option("--colormap", o.render.colormap, "viridis, inferno, coolwarm, jet, gray")
+      ->check(CLI::IsMember({"viridis", "inferno", "coolwarm", "jet", "gray"}));
+  cmd->add_option("--energy-frame", o.render.energy_frame, "kinetic energy for colours: lab or box")->check(CLI::IsMember({"lab", "box"}));
+  cmd->add_flag("--no-chart", o.no_chart, "no energy-fraction chart beside the box");
+  cmd->add_option("--every", o.every, "draw every K-th stored frame")->check(CLI::Range(1L, 1000000000L));
+  cmd->add_flag("--movie", o.render.movie, "also encode movie.mp4 (ffmpeg) from the frames");
+  cmd->add_option("--fps", o.render.fps, "movie frame rate")->check(CLI::Range(0.1, 240.0));
+  cmd->add_flag("--vtp", o.render.vtp, "also write VTK XML frames (.vtp) and a .pvd for ParaView");
+  cmd->add_option("--frames-dir", o.frames_dir, "where the frames go (default RUN_DIR/frames)");
+  return cmd;
+}
+
+int run_render_command() {
+  auto& o = options();
+  const std::filesystem::path dir = o.run_dir;
+  if (!std::filesystem::is_directory(dir)) throw std::runtime_error(fmt::format("render: '{}' is not a folder", o.run_dir));
+  const auto h5 = dir / "run.h5";
+  if (!std::filesystem::exists(h5))
+    throw std::runtime_error(fmt::format("render: '{}' holds no run.h5 (was the run made with output.h5md = false?)", o.run_dir));
+  const H5mdReader reader(h5);
+  const StoredRunInfo& run = reader.run();
+
+  // Stored frames at distinct times (the final state can repeat the last trajectory frame).
+  std::vector<std::size_t> picks;
+  double last_time = -INFINITY;
+  for (std::size_t k = 0; k < run.frame_times.size(); ++k)
+    if (run.frame_times[k] > last_time + 1e-12) {
+      picks.push_back(k);
+      last_time = run.frame_times[k];
+    }
+  std::vector<std::size_t> drawn;
+  for (std::size_t i = 0; i < picks.size(); i += static_cast<std::size_t>(o.every)) drawn.push_back(picks[i]);
+  if (drawn.empty()) throw std::runtime_error(fmt::format("render: '{}' holds no particle frames", h5.string()));
+
+  RenderOptions render = o.render;
+  render.chart = !o.no_chart;
+  render.frames_dir = o.frames_dir.empty() ? dir / "frames" : std::filesystem::path(o.frames_dir);
+  // Frames left by an earlier, longer rendering would join the movie: remove them first.
+  std::error_code ignored;
+  if (std::filesystem::is_directory(render.frames_dir))
+    for (const auto& entry : std::filesystem::directory_iterator(render.frames_dir, ignored)) {
+      const std::string name = entry.path().filename().string();
+      const std::string ext = entry.path().extension().string();
+      if (name.rfind("frame_", 0) == 0 && (ext == ".png" || ext == ".vtp")) std::filesystem::remove(entry.path(), ignored);
+    }
+  std::string error;
+  auto sink = make_render_sink(render, error);
+  if (!sink) throw std::runtime_error("render: no pictures can be made: " + error);
+
+  const BoxMotion box(run.law, run.info.lambda, run.phase);
+  std::vector<Vec3> position, velocity, spin;
+  sink->begin(run.info);
+  long index = 0;
+  for (std::size_t k : drawn) {
+    reader.read_frame(k, position, velocity, spin);
+    const double t = run.frame_times[k];
+    const EnergySample e = energies_of(run, box, t, velocity, spin);
+    for (Vec3& p : position) p.x() += e.box_x;  // stored box-frame, frames want the lab frame
+    const Frame frame{index++, t, static_cast<long>(std::floor(t + 1e-9)), e, position, velocity, spin};
+    sink->write(frame);
+  }
+  sink->end();
+  std::cout << fmt::format("render: {} frames of {}x{} from {} ({} stored) in {}{}\n", drawn.size(), render.width,
+                           render.height, h5.string(), picks.size(), render.frames_dir.string(),
+                           render.movie ? fmt::format(", movie {}", (dir / "movie.mp4").string()) : "");
+  if (write_energy_fractions_png(dir, run.info.scene_name + ": energy fractions", render.gl, error))
+    std::cout << fmt::format("render: {}\n", (dir / "energy_fractions.png").string());
+  else
+    std::cerr << fmt::format("shaker: warning: no energy_fractions.png: {}\n", error);
+  return 0;
+}
+
+}  // namespace shaker

@@ -1,0 +1,107 @@
+// Figures 8-10: the equipartition ratio Gamma = 3 (E_yy + E_zz) / (2 E) of the steady states,
+// against the amplitude (own sweep, scenes/fig8.toml), against the box side L and against
+// lambda / Lambda with Lambda = rho^(-1/3) (the runs of Table 1, scenes/table1.toml).
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "figures.hpp"
+
+namespace shaker::figures {
+
+namespace {
+
+constexpr const char* gamma_title = "equipartition ratio Γ = 3 (E_yy + E_zz) / (2 E)";
+
+// Quick versions average fewer collisions per sphere.
+const std::vector<std::string> quick_table1 = {"schedule.collisions_per_sphere=300"};
+
+// Gamma = 1 is equipartition, 2/3 the paper's large-amplitude limit at rho = 0.9.
+Series level(const std::string& label, double y, double x0, double x1) { return {label, {x0, x1}, {y, y}, {}, true}; }
+
+struct GammaPoints {
+  std::vector<double> x;
+  std::vector<Estimate> gamma;
+};
+
+}  // namespace
+
+std::filesystem::path figure8(const FigureContext& ctx) {
+  const auto runs = ensure_runs(ctx, "fig8.toml", {}, {"schedule.averaging_cycles=40"});
+  GammaPoints points;
+  for (const auto& r : runs) {
+    points.x.push_back(r.scene.amplitude());
+    points.gamma.push_back(r.mean("Gamma"));
+  }
+  ChartSpec c;
+  c.title = "Γ against shaker amplitude (N = 500, ρ = 0.9, ε = 0.9)";
+  c.x_title = "amplitude λ [σ]";
+  c.y_title = gamma_title;
+  c.log_x = true;
+  c.width = 1200;
+  c.height = 800;
+  const double x0 = points.x.front(), x1 = points.x.back();
+  const long missing = std::count_if(points.gamma.begin(), points.gamma.end(), [](const Estimate& e) { return !std::isfinite(e.mean); });
+  c.series.push_back(marker_series(missing ? fmt::format("simulation ({} not steady, left out)", missing) : "simulation",
+                                   points.x, points.gamma));
+  c.series.push_back(level("equipartition, Γ = 1", 1.0, x0, x1));
+  c.series.push_back(level("Γ = 2/3", 2.0 / 3.0, x0, x1));
+  return write_figure(ctx, 8, c);
+}
+
+namespace {
+
+// Table 1's runs at lambda = 1 (runs 1-21), or all 27, split by N.
+std::vector<GammaPoints> table1_gamma(const FigureContext& ctx, bool all_amplitudes, bool against_lambda_over_path) {
+  std::vector<std::string> labels;
+  for (int k = 1; k <= (all_amplitudes ? 27 : 21); ++k) labels.push_back(fmt::format("run{}", k));
+  const auto runs = ensure_runs(ctx, "table1.toml", {}, quick_table1, labels);
+  std::vector<GammaPoints> by_n(2);  // N = 100, N = 500
+  for (const auto& r : runs) {
+    auto& p = by_n[r.scene.n == 100 ? 0 : 1];
+    p.x.push_back(against_lambda_over_path ? r.scene.amplitude() * std::cbrt(r.scene.rho) : r.scene.box_side());
+    p.gamma.push_back(r.mean("Gamma"));
+  }
+  return by_n;
+}
+
+}  // namespace
+
+std::filesystem::path figure9(const FigureContext& ctx) {
+  const auto by_n = table1_gamma(ctx, false, false);
+  ChartSpec c;
+  c.title = "Γ against box side (λ = 1 σ, ε = 0.9, ρ = 0.01 to 0.99)";
+  c.x_title = "box side L = (N / ρ)^(1/3) [σ]";
+  c.y_title = gamma_title;
+  c.log_x = true;
+  c.width = 1200;
+  c.height = 800;
+  c.series.push_back(marker_series("N = 100 (runs 1-11)", by_n[0].x, by_n[0].gamma));
+  c.series.push_back(marker_series("N = 500 (runs 12-21)", by_n[1].x, by_n[1].gamma));
+  double x0 = INFINITY, x1 = 0;
+  for (const auto& p : by_n)
+    for (double x : p.x) x0 = std::min(x0, x), x1 = std::max(x1, x);
+  c.series.push_back(level("equipartition, Γ = 1", 1.0, x0, x1));
+  return write_figure(ctx, 9, c);
+}
+
+std::filesystem::path figure10(const FigureContext& ctx) {
+  const auto by_n = table1_gamma(ctx, true, true);
+  ChartSpec c;
+  c.title = "Γ against λ / Λ, Λ = ρ^(-1/3) (all 27 runs of Table 1, ε = 0.9)";
+  c.x_title = "λ / Λ = λ ρ^(1/3)";
+  c.y_title = gamma_title;
+  c.log_x = true;
+  c.width = 1200;
+  c.height = 800;
+  c.series.push_back(marker_series("N = 100", by_n[0].x, by_n[0].gamma));
+  c.series.push_back(marker_series("N = 500", by_n[1].x, by_n[1].gamma));
+  double x0 = INFINITY, x1 = 0;
+  for (const auto& p : by_n)
+    for (double x : p.x) x0 = std::min(x0, x), x1 = std::max(x1, x);
+  c.series.push_back(level("equipartition, Γ = 1", 1.0, x0, x1));
+  return write_figure(ctx, 10, c);
+}
+
+}  // namespace shaker::figures

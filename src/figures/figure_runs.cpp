@@ -1,0 +1,197 @@
+#include "figure_runs.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "shaker/charts.hpp"
+#include "shaker/outputs.hpp"
+#include "shaker/run.hpp"
+
+namespace shaker::figures {
+
+namespace {
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return nullptr;  // half a file or not JSON: run again
+  }
+}
+
+// What a figure ran, beside the run's own files: the scene's text, its overrides and the
+// point's label. The summary's parameters miss the schedule; this does not.
+constexpr const char* recipe_file = "figure_recipe.txt";
+
+std::string recipe(const std::filesystem::path& scene_path, const std::vector<std::string>& sets, const std::string& label) {
+  std::ifstream in(scene_path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string out = "label " + label + "\n";
+  for (const auto& s : sets) out += "set " + s + "\n";
+  return out + text.str();
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A stored run stands for this scene when it finished and was made with the same parameters,
+// and, when a figure made it, from the same scene text (runs of `shaker sweep` have no recipe).
+bool reusable(const Scene& scene, const nlohmann::json& summary, const std::vector<std::string>& needs,
+              const std::string& wanted_recipe) {
+  const auto recipe_path = scene.out_dir / recipe_file;
+  if (std::filesystem::exists(recipe_path) && read_text(recipe_path) != wanted_recipe) return false;
+  if (!summary.is_object() || !summary.contains("parameters") || !summary.contains("status")) return false;
+  const std::string status = summary["status"].get<std::string>();
+  if (status != "ok" && status != "not steady") return false;
+  RunResult planned;
+  planned.scene = scene;
+  if (summary["parameters"] != summary_json(planned)["parameters"]) return false;
+  for (const auto& file : needs)
+    if (!std::filesystem::exists(scene.out_dir / file)) return false;
+  return true;
+}
+
+// Quick runs live apart from full ones, so that neither overwrites the other.
+std::filesystem::path quick_dir(const std::filesystem::path& dir) {
+  const auto inside = dir.lexically_relative("out");
+  if (!inside.empty() && *inside.begin() != "..") return std::filesystem::path("out") / "quick" / inside;
+  return std::filesystem::path("out") / "quick" / dir.relative_path();
+}
+
+}  // namespace
+
+Estimate RunRecord::mean(const std::string& key) const {
+  Estimate e;
+  e.mean = std::nan("");
+  if (!summary.contains("means") || !summary["means"].contains(key)) return e;
+  const auto& m = summary["means"][key];
+  e.mean = m["mean"].get<double>();
+  e.error = m["error"].get<double>();
+  e.count = m["cycles"].get<std::size_t>();
+  return e;
+}
+
+std::vector<RunRecord> ensure_runs(const FigureContext& ctx, const std::string& scene_file,
+                                   const std::vector<std::string>& overrides,
+                                   const std::vector<std::string>& quick_overrides,
+                                   const std::vector<std::string>& labels, const std::vector<std::string>& needs) {
+  auto sets = overrides;
+  if (ctx.quick) sets.insert(sets.end(), quick_overrides.begin(), quick_overrides.end());
+  const auto path = ctx.scenes_dir / scene_file;
+  std::vector<SweepPoint> points = load_scene(path, sets);
+
+  std::vector<RunRecord> records;
+  for (auto& point : points) {
+    if (!labels.empty() && std::find(labels.begin(), labels.end(), point.label) == labels.end()) continue;
+    RunRecord record;
+    record.label = point.label;
+    record.scene = point.scene;
+    if (ctx.quick) record.scene.out_dir = quick_dir(record.scene.out_dir);
+    record.dir = record.scene.out_dir;
+    records.push_back(std::move(record));
+  }
+  for (const auto& wanted : labels)
+    if (std::none_of(records.begin(), records.end(), [&](const RunRecord& r) { return r.label == wanted; }))
+      throw std::runtime_error(fmt::format("{} has no point labelled '{}'", path.string(), wanted));
+  // Asked-for labels come back in the order asked (figure 11's panels are runs 26, 16, 20).
+  auto rank = [&](const RunRecord& r) { return std::find(labels.begin(), labels.end(), r.label) - labels.begin(); };
+  std::stable_sort(records.begin(), records.end(), [&](const RunRecord& a, const RunRecord& b) { return rank(a) < rank(b); });
+
+  std::vector<std::size_t> to_run;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const auto summary = read_json(records[i].dir / "summary.json");
+    if (!ctx.rerun && reusable(records[i].scene, summary, needs, recipe(path, sets, records[i].label))) {
+      records[i].summary = summary;
+      records[i].reused = true;
+    } else {
+      to_run.push_back(i);
+    }
+  }
+  if (!to_run.empty())
+    std::cerr << fmt::format("{}: {} of {} runs to compute ({} reused from out/)\n", scene_file, to_run.size(),
+                             records.size(), records.size() - to_run.size());
+
+  std::atomic<std::size_t> next{0}, finished{0};
+  std::mutex lock;
+  std::string failure;
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < to_run.size();) {
+      if (ctx.stop && ctx.stop->load()) return;
+      RunRecord& record = records[to_run[k]];
+      RunHooks hooks;
+      hooks.stop = ctx.stop;
+      std::string status;
+      double seconds = 0;
+      try {
+        const RunResult result = run_scene(record.scene, hooks);
+        status = result.status;
+        seconds = result.wall_seconds;
+        if (status != "interrupted") write_file_atomic(record.dir / recipe_file, recipe(path, sets, record.label));
+      } catch (const std::exception& e) {
+        status = std::string("failed: ") + e.what();
+      }
+      std::lock_guard guard(lock);
+      std::cerr << fmt::format("  [{}/{}] {} {}: {} ({:.1f} s)\n", ++finished, to_run.size(), scene_file, record.label,
+                               status, seconds);
+      if (status.rfind("failed", 0) == 0 && failure.empty()) failure = record.label + ": " + status;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, std::min<int>(ctx.jobs, static_cast<int>(to_run.size()))); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (ctx.stop && ctx.stop->load()) throw std::runtime_error("interrupted: the finished runs are kept and will be reused");
+  if (!failure.empty()) throw std::runtime_error(fmt::format("{}: a run failed ({})", scene_file, failure));
+  for (std::size_t i : to_run) {
+    records[i].summary = read_json(records[i].dir / "summary.json");
+    if (records[i].summary.is_null())
+      throw std::runtime_error(fmt::format("{}: no summary.json after the run", records[i].dir.string()));
+  }
+  return records;
+}
+
+std::filesystem::path write_figure(const FigureContext& ctx, int number, const ChartSpec& chart) {
+  return write_figure_grid(ctx, number, {chart}, 1);
+}
+
+std::filesystem::path write_figure_grid(const FigureContext& ctx, int number, const std::vector<ChartSpec>& panels,
+                                        int columns) {
+  std::error_code ec;
+  std::filesystem::create_directories(ctx.out_dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot make '{}': {}", ctx.out_dir.string(), ec.message()));
+  const auto png = ctx.out_dir / fmt::format("fig{}.png", number);
+  std::string error;
+  const bool drawn = panels.size() == 1 ? draw_chart(panels.front(), png, ctx.gl, error)
+                                        : draw_chart_grid(panels, columns, png, ctx.gl, error);
+  if (!drawn) throw std::runtime_error(fmt::format("figure {}: {}", number, error));
+  return png;
+}
+
+Series marker_series(const std::string& label, const std::vector<double>& x, const std::vector<Estimate>& y) {
+  Series s;
+  s.label = label;
+  s.line = false;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+    if (!std::isfinite(y[i].mean) || !std::isfinite(x[i])) continue;
+    s.x.push_back(x[i]);
+    s.y.push_back(y[i].mean);
+    s.yerr.push_back(y[i].error);
+  }
+  return s;
+}
+
+}  // namespace shaker::figures
