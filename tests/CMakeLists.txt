@@ -11,11 +11,16 @@ add_executable(test_shaker
   test_statistics.cpp
   test_equilibrium.cpp
   test_run.cpp
+  test_pictures.cpp
 )
 target_compile_definitions(test_shaker PRIVATE SHAKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_shaker PRIVATE shaker_core Catch2::Catch2 ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(test_shaker PRIVATE ${HDF5_INCLUDE_DIRS})
 set_source_files_properties(test_run.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)
+if(TARGET shaker_render)
+  # The test binary is not beside the plugin; the picture tests point the loader at it.
+  target_compile_definitions(test_shaker PRIVATE SHAKER_RENDER_MODULE_PATH="$<TARGET_FILE:shaker_render>")
+endif()
 catch_discover_tests(test_shaker TEST_PREFIX "shaker: ")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/theory/CMakeLists.txt)
@@ -43,3 +48,21 @@ expect_shaker(sweep_needs_sweep_command 1 "" "is a sweep of 2 points: use `shake
 expect_shaker(unwritable_out 1 "" "output\\.dir: cannot write to '/proc/shaker'" run ${data}/tiny_sweep.toml --set system.rho=0.2 --out /proc/shaker)
 expect_shaker(no_subcommand 106 "" "" )
 expect_shaker(sweep_two_points 0 "\\| rho=0\\.2 \\|.*\\| rho=0\\.4 \\|" "\\[2/2\\]" sweep ${data}/tiny_sweep.toml -j 2 --out sweep-test)
+
+# Pictures from the command line (DISPLAY unset): `shaker render` on a stored run, `shaker
+# figure`, and bad input to both giving a message and a non-zero exit.
+if(TARGET shaker_render)
+  add_test(NAME "cli: render_stored_run"
+           COMMAND ${CMAKE_COMMAND} -DSHAKER=$<TARGET_FILE:shaker> -DSCENE=${data}/tiny_trajectory.toml
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/render-test -P ${CMAKE_CURRENT_SOURCE_DIR}/pictures/render_stored_run.cmake)
+  add_test(NAME "cli: figure_6_png"
+           COMMAND ${CMAKE_COMMAND} -DSHAKER=$<TARGET_FILE:shaker> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/figure-test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/pictures/figure_png.cmake)
+  set_tests_properties("cli: render_stored_run" "cli: figure_6_png" PROPERTIES ENVIRONMENT "DISPLAY=")
+endif()
+expect_shaker(render_missing_folder 1 "" "render: '/nonexistent/run' is not a folder" render /nonexistent/run)
+expect_shaker(render_no_run_h5 1 "" "holds no run\\.h5" render ${data})
+expect_shaker(render_bad_every 105 "" "--every" render ${data} --every 0)
+expect_shaker(figure_unknown_number 1 "" "'4' is not a figure this program draws \\(choose 2, 3, 5, 6, 7, 8, 9, 10, 11, 12 or all\\)" figure 4)
+expect_shaker(figure_not_a_number 1 "" "'eleven' is not a figure" figure eleven)
+expect_shaker(figure_missing_scenes 1 "" "fig8\\.toml: cannot be opened" figure 8 --scenes /nonexistent/scenes --out figure-test)

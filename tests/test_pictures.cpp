@@ -1,0 +1,179 @@
+// Pictures a user gets from a run: energy_fractions.png at the end of a run with frames,
+// render.frames_until, the chart's panels, and run.h5 read back for `shaker render`.
+// (`shaker render` and `shaker figure` end to end: tests/pictures/*.cmake.)
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "helpers.hpp"
+#include "shaker/box_motion.hpp"
+#include "shaker/csv_table.hpp"
+#include "shaker/h5md_reader.hpp"
+#include "shaker/run.hpp"
+#include "shaker/run_plot.hpp"
+
+using namespace shaker;
+using namespace shaker::test;
+
+namespace {
+
+const char* kTiny = R"(
+[system]
+N = 60
+rho = 0.3
+eps = 0.9
+[shaker]
+lambda = 0.5
+phase = 0.1
+[schedule]
+equilibration = 0
+averaging_cycles = 2
+samples_per_cycle = 10
+[output]
+histograms = false
+)";
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("shaker-test-pictures-" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+// Width and height from a PNG's IHDR chunk; {0, 0} when the file is not a PNG.
+std::pair<int, int> png_size(const std::filesystem::path& png) {
+  std::ifstream in(png, std::ios::binary);
+  unsigned char head[24] = {};
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  if (!in || head[1] != 'P' || head[2] != 'N' || head[3] != 'G') return {0, 0};
+  auto be32 = [&](int at) { return (head[at] << 24) | (head[at + 1] << 16) | (head[at + 2] << 8) | head[at + 3]; };
+  return {be32(16), be32(20)};
+}
+
+long count_frames(const std::filesystem::path& dir) {
+  long n = 0;
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir)) n += e.path().extension() == ".png";
+  return n;
+}
+
+// The test binary is not beside the plugin: point the loader at it.
+bool plugin_available() {
+#ifdef SHAKER_RENDER_MODULE_PATH
+  setenv("SHAKER_RENDER_MODULE", SHAKER_RENDER_MODULE_PATH, 0);
+  unsetenv("DISPLAY");
+  return true;
+#else
+  return false;
+#endif
+}
+
+CsvTable synthetic_samples(double cycles, int per_cycle) {
+  CsvTable t;
+  t.names = {"time", "E", "E_xx", "E_yy", "E_zz"};
+  t.columns.resize(5);
+  for (int k = 0; k <= static_cast<int>(cycles * per_cycle); ++k) {
+    const double time = static_cast<double>(k) / per_cycle;
+    for (auto [c, v] : {std::pair{0, time}, std::pair{1, 6.0}, std::pair{2, 3.0}, std::pair{3, 2.0}, std::pair{4, 1.0}})
+      t.columns[c].push_back(v);
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("energy-fraction chart: one panel for a short run, samples and per-cycle means for a long one", "[pictures]") {
+  const auto short_run = energy_fraction_panels(synthetic_samples(5, 10), "short");
+  REQUIRE(short_run.size() == 1);
+  REQUIRE(short_run[0].series.size() == 4);  // x, y, z and the 1/3 line
+  CHECK(short_run[0].series[0].x.size() == 51);
+  CHECK(short_run[0].series[0].y[7] == Approx(0.5));
+  CHECK(short_run[0].series[3].y[0] == Approx(1.0 / 3.0));
+
+  const auto long_run = energy_fraction_panels(synthetic_samples(30, 10), "long");
+  REQUIRE(long_run.size() == 2);
+  CHECK(long_run[0].series[0].x.back() == Approx(10.0));  // every sample of the first 10 cycles
+  CHECK(long_run[0].series[0].x.size() == 101);
+  CHECK(long_run[1].series[0].x.size() == 30);            // one point per whole cycle
+  CHECK(long_run[1].series[1].y[12] == Approx(1.0 / 3.0));
+}
+
+TEST_CASE("a run with frames writes energy_fractions.png and frames only up to render.frames_until", "[pictures]") {
+  if (!plugin_available()) {
+    WARN("this build has no render plugin: nothing to test");
+    return;
+  }
+  Scene s = scene_from(kTiny, {"render.frames_every=0.5", "render.frames_until=1", "render.width=160",
+                               "render.height=120", "output.h5md=false"});
+  s.out_dir = fresh_dir("fractions");
+  const RunResult r = run_scene(s);
+  REQUIRE(r.status == "ok");
+  CHECK(count_frames(s.out_dir / "frames") == 3);  // t = 0, 0.5, 1; none after frames_until
+  CHECK(png_size(s.out_dir / "frames" / "frame_00002.png") == std::pair{160, 120});
+  const auto png = s.out_dir / "energy_fractions.png";
+  REQUIRE(std::filesystem::exists(png));
+  CHECK(png_size(png).first == 1200);
+  std::ifstream in(s.out_dir / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  CHECK(summary["pictures"]["energy_fractions"] == "energy_fractions.png");
+  CHECK(summary["status"] == "ok");  // the annotation keeps the run's own fields
+  CHECK(summary["means"].contains("E"));
+}
+
+TEST_CASE("a chart that cannot be drawn is noted in summary.json and the run stands", "[pictures]") {
+  if (!plugin_available()) {
+    WARN("this build has no render plugin: nothing to test");
+    return;
+  }
+  Scene s = scene_from(kTiny, {"render.frames_every=1", "render.width=64", "render.height=64", "output.h5md=false",
+                               "output.timeseries=false"});
+  s.out_dir = fresh_dir("fractions-failed");
+  const RunResult r = run_scene(s);
+  CHECK(r.status == "ok");
+  std::ifstream in(s.out_dir / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  // Without timeseries.csv the chart comes from cycles.csv; without that, the summary says why not.
+  CHECK(summary["pictures"]["energy_fractions"] == "energy_fractions.png");
+  std::filesystem::remove(s.out_dir / "cycles.csv");
+  plot_energy_fractions(r);
+  std::ifstream again(s.out_dir / "summary.json");
+  const auto annotated = nlohmann::json::parse(again);
+  CHECK(annotated["pictures"]["energy_fractions"].is_null());
+  CHECK_THAT(annotated["pictures"]["energy_fractions_error"].get<std::string>(), Catch::Contains("cycles.csv"));
+  CHECK(annotated["status"] == "ok");
+}
+
+TEST_CASE("run.h5 read back: the parameters render needs and the stored frames", "[pictures]") {
+  Scene s = scene_from(kTiny, {"output.trajectory_every=0.25"});
+  s.out_dir = fresh_dir("h5-read");
+  run_scene(s);
+  const H5mdReader reader(s.out_dir / "run.h5");
+  const StoredRunInfo& run = reader.run();
+  CHECK(run.info.n == 60);
+  CHECK(run.info.box_side == Approx(s.box_side()));
+  CHECK(run.info.lambda == 0.5);
+  CHECK(run.law == ShakerLaw::Sawtooth);
+  CHECK(run.phase == 0.1);
+  CHECK_FALSE(run.info.rough);
+  REQUIRE(run.frame_times.size() == 9 + 1);  // 0, 0.25, ..., 2 and the final state again
+  CHECK(run.frame_times[4] == 1.0);
+  std::vector<Vec3> position, velocity, spin;
+  reader.read_frame(9, position, velocity, spin);
+  REQUIRE(position.size() == 60);
+  CHECK(spin.empty());
+  bool inside = true;  // stored positions are box-frame
+  for (const Vec3& p : position) inside = inside && p.minCoeff() >= 0.5 - 1e-9 && p.maxCoeff() <= s.box_side() - 0.5 + 1e-9;
+  CHECK(inside);
+  CHECK_THROWS_WITH(reader.read_frame(10, position, velocity, spin), Catch::Contains("does not exist"));
+}
+
+TEST_CASE("run.h5 that is missing or not HDF5 gives a message, not a crash", "[pictures]") {
+  const auto dir = fresh_dir("h5-bad");
+  std::filesystem::create_directories(dir);
+  CHECK_THROWS_WITH(H5mdReader(dir / "run.h5"), Catch::Contains("does not exist"));
+  std::ofstream(dir / "run.h5") << "not an HDF5 file\n";
+  CHECK_THROWS_WITH(H5mdReader(dir / "run.h5"), Catch::Contains("not a readable HDF5 file"));
+}
