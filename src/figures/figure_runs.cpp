@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -115,7 +116,15 @@ std::vector<RunRecord> ensure_runs(const FigureContext& ctx, const std::string& 
   std::vector<std::size_t> to_run;
   for (std::size_t i = 0; i < records.size(); ++i) {
     const auto summary = read_json(records[i].dir / "summary.json");
-    if (!ctx.rerun && reusable(records[i].scene, summary, needs, recipe(path, sets, records[i].label))) {
+    // --rerun runs each folder once per process: `figure all` shares Table 1's runs.
+    static std::mutex rerun_lock;
+    static std::set<std::filesystem::path> rerun_done;
+    bool fresh_enough = !ctx.rerun;
+    {
+      std::lock_guard guard(rerun_lock);
+      if (ctx.rerun) fresh_enough = !rerun_done.insert(records[i].dir).second;
+    }
+    if (fresh_enough && reusable(records[i].scene, summary, needs, recipe(path, sets, records[i].label))) {
       records[i].summary = summary;
       records[i].reused = true;
     } else {
