@@ -14,6 +14,9 @@ namespace shaker {
 namespace {
 
 constexpr double kRadius = 0.5;
+// Lattice sites keep this gap from the walls: a sphere touching two rough walls at once (a
+// corner) would otherwise bounce between them forever at one instant.
+constexpr double kWallGap = 1e-3;
 
 // Sites of the smallest FCC lattice with at least N sites that fits the box: along a walled
 // axis the centres span [a, L - a], along a periodic one [0, L).
@@ -22,7 +25,7 @@ std::vector<Vec3> fcc_sites(const Scene& s, double L, const bool periodic[3]) {
   while (4L * k * k * k < s.n) ++k;
   double spacing[3];
   for (int d = 0; d < 3; ++d)
-    spacing[d] = periodic[d] ? L / k : (L - 2 * kRadius) / (k - 0.5);
+    spacing[d] = periodic[d] ? L / k : (L - 2 * (kRadius + kWallGap)) / (k - 0.5);
   // Nearest neighbours differ by half a spacing along two axes.
   double nearest = 1e300;
   for (int d = 0; d < 3; ++d)
@@ -44,7 +47,7 @@ std::vector<Vec3> fcc_sites(const Scene& s, double L, const bool periodic[3]) {
           Vec3 p;
           const int idx[3] = {i, j, l};
           for (int d = 0; d < 3; ++d) {
-            p[d] = (periodic[d] ? 0.25 * spacing[d] : kRadius) + spacing[d] * (idx[d] + o[d]);
+            p[d] = (periodic[d] ? 0.25 * spacing[d] : kRadius + kWallGap) + spacing[d] * (idx[d] + o[d]);
           }
           sites.push_back(p);
         }
@@ -148,22 +151,37 @@ InitialState make_initial_state(const Scene& s) {
       if (predicted.found) energy = predicted.E_star;
     }
   }
-  double total = 0;
+  // Each chosen component is Maxwellian at one common temperature: v ~ N(0, 1) and, for spin,
+  // w ~ N(0, 1/I), so that (1/2) v^2 and (1/2) I w^2 have the same mean. The translational and
+  // the rotational groups are then scaled separately, so that each holds exactly its share of
+  // the energy (one share per chosen component): ["z", "rz"] starts with E_zz = E_rz = E / 2.
+  double total[2] = {0, 0};  // [translational, rotational] energy of the draws
+  int chosen[2] = {0, 0};
+  bool drawn[2][3] = {};
   for (const auto& comp : s.components) {
     const bool spin = comp[0] == 'r';
     const int axis = comp.back() - 'x';
+    if (drawn[spin][axis]) continue;  // a component listed twice is still one component
+    drawn[spin][axis] = true;
     auto& target = spin ? state.spin : state.velocity;
+    const double spread = spin ? 1.0 / std::sqrt(inertia) : 1.0;
+    ++chosen[spin];
     double mean = 0;
-    for (std::size_t i = 0; i < n; ++i) mean += (target[i][axis] = rng.normal());
+    for (std::size_t i = 0; i < n; ++i) mean += (target[i][axis] = spread * rng.normal());
     mean /= static_cast<double>(n);
     for (std::size_t i = 0; i < n; ++i) {
       if (n > 1 && !spin) target[i][axis] -= mean;
-      total += 0.5 * (spin ? inertia : 1.0) * target[i][axis] * target[i][axis];
+      total[spin] += 0.5 * (spin ? inertia : 1.0) * target[i][axis] * target[i][axis];
     }
   }
-  const double scale = total > 0 ? std::sqrt(energy * static_cast<double>(n) / total) : 0.0;
-  for (auto& v : state.velocity) v *= scale;
-  for (auto& w : state.spin) w *= scale;
+  const double components = chosen[0] + chosen[1];
+  auto scale = [&](int group) {
+    const double share = chosen[group] / components;  // exactly 1 when only one group is chosen
+    return total[group] > 0 ? std::sqrt(energy * static_cast<double>(n) * share / total[group]) : 0.0;
+  };
+  const double scale_v = scale(0), scale_w = scale(1);
+  for (auto& v : state.velocity) v *= scale_v;
+  for (auto& w : state.spin) w *= scale_w;
   return state;
 }
 
