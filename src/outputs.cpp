@@ -68,8 +68,8 @@ nlohmann::json counts_json(const CollisionCounts& c) {
           {"wall_lateral", c.wall_lateral}, {"cell_crossings", c.cell_crossings}, {"stale_events", c.stale}};
 }
 
-std::string histogram_csv(const Histogram& h, double vw_note) {
-  (void)vw_note;
+// `quantity` names what is binned in the header comment, `column` the first column.
+std::string histogram_csv(const Histogram& h, const char* quantity, const char* column) {
   std::ostringstream os;
   os.precision(10);
   const int bins = static_cast<int>(h.counts[0].size());
@@ -79,7 +79,7 @@ std::string histogram_csv(const Histogram& h, double vw_note) {
     mean[d] = h.sum[d] / h.samples;
     var[d] = h.sum2[d] / h.samples - mean[d] * mean[d];
   }
-  os << "# velocity densities per axis beside the Maxwell-Boltzmann density of the same mean and variance\n";
+  os << "# " << quantity << " densities per axis beside the Maxwell-Boltzmann density of the same mean and variance\n";
   for (int d = 0; d < 3; ++d) {
     const double m4 = h.sum4[d] / h.samples;
     const double m2 = h.sum2[d] / h.samples;
@@ -88,7 +88,7 @@ std::string histogram_csv(const Histogram& h, double vw_note) {
     os << fmt::format("# axis {}: mean {:.6g}, variance {:.6g}, excess kurtosis {:.4f}, outside range {}\n",
                       "xyz"[d], mean[d], var[d], kurt, h.outside[d]);
   }
-  os << "v,p_x,p_y,p_z,mb_x,mb_y,mb_z\n";
+  os << column << ",p_x,p_y,p_z,mb_x,mb_y,mb_z\n";
   for (int b = 0; b < bins; ++b) {
     const double v = h.lo + (b + 0.5) * width;
     os << v;
@@ -167,8 +167,10 @@ void write_run_outputs(const RunResult& r) {
     write_file_atomic(dir / "cycles.csv", os.str());
   }
   if (r.scene.histograms && r.velocity_lab.samples > 0) {
-    write_file_atomic(dir / "velocity_lab.csv", histogram_csv(r.velocity_lab, 0));
-    write_file_atomic(dir / "velocity_box.csv", histogram_csv(r.velocity_box, 0));
+    write_file_atomic(dir / "velocity_lab.csv", histogram_csv(r.velocity_lab, "velocity", "v"));
+    write_file_atomic(dir / "velocity_box.csv", histogram_csv(r.velocity_box, "velocity", "v"));
+    if (r.angular_velocity.samples > 0)
+      write_file_atomic(dir / "angular_velocity.csv", histogram_csv(r.angular_velocity, "angular velocity", "w"));
   }
   if (!r.profiles.empty()) {
     std::ostringstream os;

@@ -72,6 +72,7 @@ CollisionCounts minus(const CollisionCounts& a, const CollisionCounts& b) {
 }
 
 void init_histogram(Histogram& h, double half_width, int bins) {
+  h = Histogram{};  // also the moments: averaging may restart (MSER) after samples were added
   h.lo = -half_width;
   h.hi = half_width;
   h.counts.assign(3, std::vector<double>(bins, 0.0));
@@ -195,6 +196,12 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
                          4.0 * sim->box().wall_speed();
     init_histogram(result.velocity_lab, width, scene.histogram_bins);
     init_histogram(result.velocity_box, width, scene.histogram_bins);
+    if (scene.rough()) {
+      // Angular velocities: 6 standard deviations of the widest axis, <w_i^2> = 2 E_ri / I.
+      const double inertia = scene.restitution.q * 0.25;
+      const double w_var = 2.0 * std::max({e.rot.x(), e.rot.y(), e.rot.z(), 1e-300}) / inertia;
+      init_histogram(result.angular_velocity, 6.0 * std::sqrt(w_var), scene.histogram_bins);
+    }
     if (scene.profiles) profile_sums.assign(scene.profile_bins, std::vector<double>(4, 0.0));
   };
   if (!auto_equilibration && scene.equilibration_cycles == 0) begin_averaging(0, sim->counts(), e0);
@@ -237,6 +244,10 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
           sim->velocities(vel);
           add_to_histogram(result.velocity_lab, vel, 0.0);
           add_to_histogram(result.velocity_box, vel, e.box_v);
+          if (scene.rough()) {
+            sim->spins(spin);
+            add_to_histogram(result.angular_velocity, spin, 0.0);
+          }
         }
         if (scene.profiles) {
           sim->positions(pos);

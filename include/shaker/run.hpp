@@ -29,7 +29,8 @@ struct RunHooks {
   const std::atomic<bool>* stop = nullptr;        // set (e.g. by SIGINT) to end the run early
 };
 
-// One velocity histogram per axis, normalised to a density, with its moments.
+// One histogram per axis (velocity, or angular velocity for rough spheres), normalised to a
+// density, with its moments.
 struct Histogram {
   double lo = 0, hi = 0;
   std::vector<std::vector<double>> counts;  // [axis][bin]
@@ -52,6 +53,7 @@ struct RunResult {
   double wall_seconds = 0;
   double collisions_per_second = 0;
   Histogram velocity_lab, velocity_box;
+  Histogram angular_velocity;       // rough scenes only
   std::vector<std::vector<double>> profiles;  // [bin][density, Exx, Eyy, Ezz]
   std::vector<std::map<std::string, double>> cycles;  // per-cycle means
 };
