@@ -23,7 +23,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonColor
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
   RenderingContext2D RenderingContextOpenGL2 ChartsCore
-  IOImage IOXML)
+  IOImage IOXML
+  InteractionStyle RenderingUI)  # the live window of `shaker view`: trackball camera, X interactor
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL GLX)
 find_package(GLEW REQUIRED)
 find_package(X11 REQUIRED)
@@ -40,6 +41,7 @@ add_library(shaker_render_objects OBJECT
   plugin/frame_writers.cpp
   plugin/gl_context.cpp
   plugin/glew_init_shim.cpp
+  plugin/live_view.cpp
   plugin/movie.cpp
   plugin/osmesa_context.cpp
   plugin/png_pipeline.cpp

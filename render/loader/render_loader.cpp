@@ -13,11 +13,13 @@ namespace {
 using CreateSink = FrameSink* (*)(const RenderOptions*, std::string*);
 using DrawChart = bool (*)(const ChartSpec*, const char*, const char*, std::string*);
 using DrawChartGrid = bool (*)(const ChartSpec*, int, int, const char*, const char*, std::string*);
+using LiveView = bool (*)(LiveSource*, const LiveViewOptions*, std::string*);
 
 struct RenderModule {
   CreateSink create_sink = nullptr;
   DrawChart draw_chart = nullptr;
   DrawChartGrid draw_chart_grid = nullptr;  // not in render_plugin.hpp: may be missing
+  LiveView live_view = nullptr;             // live_view.hpp: may be missing in older modules
 };
 
 std::atomic<long> modules_loaded{0}, sinks_created{0}, charts_drawn{0};
@@ -47,6 +49,7 @@ const RenderModule* render_module(std::string& error) {
     module.create_sink = reinterpret_cast<CreateSink>(dlsym(handle, "shaker_render_create_sink"));
     module.draw_chart = reinterpret_cast<DrawChart>(dlsym(handle, "shaker_render_chart"));
     module.draw_chart_grid = reinterpret_cast<DrawChartGrid>(dlsym(handle, "shaker_render_chart_grid"));
+    module.live_view = reinterpret_cast<LiveView>(dlsym(handle, "shaker_render_live_view"));
     if (!module.create_sink || !module.draw_chart) {
       tried += "\n  " + candidate.string() + ": not a shaker render module (entry points missing)";
       dlclose(handle);
@@ -103,6 +106,16 @@ bool render_chart_grid(std::span<const ChartSpec> panels, int columns, const std
                                              png.c_str(), gl.c_str(), &error);
   if (drawn) ++charts_drawn;
   return drawn;
+}
+
+bool run_live_view(LiveSource& source, const LiveViewOptions& options, std::string& error) {
+  const RenderModule* module = render_module(error);
+  if (!module) return false;
+  if (!module->live_view) {
+    error = "the render module has no shaker_render_live_view (rebuild libshaker_render.so)";
+    return false;
+  }
+  return module->live_view(&source, &options, &error);
 }
 
 long render_modules_loaded() { return modules_loaded.load(); }

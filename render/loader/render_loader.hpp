@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "shaker/frame.hpp"
+#include "shaker/live_view.hpp"
 #include "shaker/render_plugin.hpp"
 
 namespace shaker {
@@ -25,6 +26,10 @@ bool render_chart(const ChartSpec& spec, const std::filesystem::path& png, const
 // Several charts in one PNG, `columns` to a row (figures with panels, e.g. figure 11).
 bool render_chart_grid(std::span<const ChartSpec> panels, int columns, const std::filesystem::path& png,
                        const std::string& gl, std::string& error);
+
+// A live window on $DISPLAY driven by `source` (shaker view); returns when the window closes.
+// False with `error` when the module or a display is missing.
+bool run_live_view(LiveSource& source, const LiveViewOptions& options, std::string& error);
 
 // Where the module is looked for, in order: $SHAKER_RENDER_MODULE, then libshaker_render.so
 // beside the running executable, then ../lib/shaker/ from it.
