@@ -37,6 +37,8 @@ add_executable(shaker
   figures/fig_equipartition_ratio.cpp
   figures/fig_velocity_distributions.cpp)
 target_link_libraries(shaker PRIVATE shaker_core shaker_theory_cli CLI11::CLI11)
+add_subdirectory(shell)  # `shaker shell` and `shaker view`
+target_link_libraries(shaker PRIVATE shaker_shell)
 target_include_directories(shaker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # figures/ beside cli/
 # HDF5 1.10 C++ classes rely on implicit copies that g++ 12 flags.
 set_source_files_properties(h5md_writer.cpp h5md_reader.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)

@@ -16,6 +16,7 @@
 #include "figure_command.hpp"
 #include "render_command.hpp"
 #include "report.hpp"
+#include "shell/shell_command.hpp"
 #include "shaker/outputs.hpp"
 #include "shaker/theory_command.hpp"
 #include "shaker/version.hpp"
@@ -172,6 +173,8 @@ int main(int argc, char** argv) {
   shaker::add_theory_command(app);
   CLI::App* render = shaker::add_render_command(app);
   CLI::App* figure = shaker::add_figure_command(app);
+  CLI::App* shell = shaker::add_shell_command(app);
+  CLI::App* view = shaker::add_view_command(app);
 
   try {
     app.parse(argc, argv);
@@ -185,6 +188,8 @@ int main(int argc, char** argv) {
     if (*sweep) return sweep_command(sweep_opts, jobs, table);
     if (*render) return shaker::run_render_command();
     if (*figure) return shaker::run_figure_command(stop_requested);
+    if (*shell) return shaker::run_shell_command(stop_requested);
+    if (*view) return shaker::run_view_command();
     if (*keys) {
       print_keys(markdown);
       return 0;

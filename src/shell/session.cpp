@@ -1,0 +1,239 @@
+// The shell's system: a scene, the Simulation built from it, and what was sampled since. Runs
+// sample at multiples of 1 / samples_per_cycle of session time, as batch runs do, so that
+// per-cycle means are over whole cycles.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "shaker/initial_state.hpp"
+#include "shaker/shell.hpp"
+
+namespace shaker {
+namespace {
+
+// Velocity snapshots kept for `hist`: about this many vectors in all.
+constexpr std::size_t velocity_pool_values = 200'000;
+
+bool starts_with(const std::string& text, const char* prefix) { return text.rfind(prefix, 0) == 0; }
+
+CollisionCounts operator+(CollisionCounts a, const CollisionCounts& b) {
+  a.pair += b.pair;
+  a.wall_x_low += b.wall_x_low;
+  a.wall_x_high += b.wall_x_high;
+  a.oncoming += b.oncoming;
+  a.offgoing += b.offgoing;
+  a.paper_double += b.paper_double;
+  a.wall_lateral += b.wall_lateral;
+  a.cell_crossings += b.cell_crossings;
+  a.stale += b.stale;
+  return a;
+}
+
+}  // namespace
+
+KeyEffect key_effect(const std::string& key) {
+  static const char* live[] = {"shaker.lambda", "shaker.law", "shaker.lambda_unit",
+                               "system.eps",    "system.eps_w", "system.beta", "system.beta_w"};
+  for (const char* k : live)
+    if (key == k) return KeyEffect::Live;
+  if (starts_with(key, "render.")) return KeyEffect::Pictures;
+  if (key == "name" || starts_with(key, "output.") ||
+      (starts_with(key, "schedule.") && key != "schedule.seed" && key != "schedule.samples_per_cycle"))
+    return KeyEffect::NoEffect;
+  return KeyEffect::Rebuild;  // system.N, rho, q, boundaries, initial.*, shaker.phase, seed, ...
+}
+
+Session::Session() { load_text("", "defaults", {}); }
+Session::~Session() = default;
+
+void Session::load_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path, "", "cannot be opened (does it exist?)");
+  std::stringstream text;
+  text << in.rdbuf();
+  load_text(text.str(), path, overrides);
+}
+
+void Session::load_text(const std::string& toml, const std::string& source_name,
+                        const std::vector<std::string>& overrides) {
+  auto points = parse_scene(toml, source_name, overrides);
+  if (points.size() != 1)
+    throw ShellError(fmt::format("{} is a sweep of {} points: the shell runs one system (give each listed key one value)",
+                                 source_name, points.size()));
+  start(points.front().scene, toml, source_name, overrides);
+}
+
+void Session::start(Scene scene, std::string toml, std::string source_name, std::vector<std::string> overrides) {
+  // Build first: a scene whose initial state cannot be made leaves the old system in place.
+  auto sim = make_simulation(scene.system_config(), make_initial_state(scene));
+  sim_ = std::move(sim);
+  scene_ = std::move(scene);
+  toml_ = std::move(toml);
+  source_name_ = std::move(source_name);
+  overrides_ = std::move(overrides);
+  pending_.clear();
+  time_origin_ = 0;
+  counts_origin_ = {};
+  next_sample_ = 1;
+  samples_.clear();
+  EnergySample first = sim_->energies();
+  first.time = 0;
+  samples_.push_back(first);
+  restart_statistics();
+}
+
+Scene Session::parse(const std::vector<std::string>& overrides) const {
+  auto points = parse_scene(toml_, source_name_, overrides);
+  if (points.size() != 1) throw ShellError("a list of values makes a sweep: the shell runs one system");
+  return points.front().scene;
+}
+
+std::string Session::set(const std::string& key, const std::string& value) {
+  const std::string assignment = key + "=" + value;
+  std::vector<std::string> applied = overrides_;
+  applied.push_back(assignment);
+  std::vector<std::string> with_pending = applied;
+  with_pending.insert(with_pending.end(), pending_.begin(), pending_.end());
+  parse(with_pending);  // the value is checked against everything that will hold after rebuild
+  const Scene next = parse(applied);
+
+  KeyEffect effect = key_effect(key);
+  std::string why_rebuild = "needs a new system";
+  if (effect == KeyEffect::Live && starts_with(key, "system.") && next.rough() != sim_->config().rough) {
+    effect = KeyEffect::Rebuild;  // smooth spheres carry no spins: another event loop is needed
+    why_rebuild = next.rough() ? "makes the spheres rough: that needs a new system"
+                               : "makes the spheres smooth: that needs a new system";
+  }
+  switch (effect) {
+    case KeyEffect::Live: {
+      if (starts_with(key, "shaker.")) {
+        try {
+          sim_->set_shaker(next.law, next.amplitude());
+        } catch (const std::invalid_argument& e) {
+          throw ShellError(fmt::format("{}: {}", key, e.what()));
+        }
+      } else {
+        sim_->set_restitution(next.restitution);
+      }
+      overrides_ = applied;
+      scene_ = next;
+      const double since = time();
+      restart_statistics();
+      return fmt::format("{} = {} from t = {:.6g} on (running means restart)", key, value, since);
+    }
+    case KeyEffect::Rebuild:
+      pending_.push_back(assignment);
+      return fmt::format("{} = {} {}: `rebuild` starts one from its initial state (until then the current system runs on)",
+                         key, value, why_rebuild);
+    case KeyEffect::Pictures:
+      overrides_ = applied;
+      scene_ = next;
+      return fmt::format("{} = {} (for the next snapshot and plot)", key, value);
+    case KeyEffect::NoEffect:
+      overrides_ = applied;
+      scene_ = next;
+      return fmt::format("{} = {} (kept, but it changes nothing in the shell: batch runs only)", key, value);
+  }
+  return {};
+}
+
+void Session::rebuild() {
+  std::vector<std::string> all = overrides_;
+  all.insert(all.end(), pending_.begin(), pending_.end());
+  start(parse(all), toml_, source_name_, all);
+}
+
+double Session::time() const { return time_origin_ + sim_->time(); }
+
+CollisionCounts Session::counts() const { return counts_origin_ + sim_->counts(); }
+
+void Session::restart_statistics() {
+  cycles_.clear();
+  stats_since_ = time();
+  stats_first_sample_ = next_sample_;
+  current_cycle_ = {};
+  current_cycle_.cycle = -1;
+  current_cycle_samples_ = 0;
+  velocity_pool_.clear();
+  box_velocity_pool_.clear();
+}
+
+void Session::take_sample() {
+  const int spc = scene_.samples_per_cycle;
+  EnergySample e = sim_->energies();
+  e.time = time();
+  samples_.push_back(e);
+
+  const long k = next_sample_;
+  const long cycle = (k - 1) / spc;  // sample k closes the interval ((k-1)/spc, k/spc]
+  if (cycle != current_cycle_.cycle) {
+    current_cycle_ = {};
+    current_cycle_.cycle = cycle;
+    current_cycle_samples_ = 0;
+  }
+  const double total = e.total();
+  if (total > 0) {
+    current_cycle_.energy += total;
+    current_cycle_.gamma += e.gamma();
+    for (int i = 0; i < 3; ++i) current_cycle_.fraction[i] += e.lab[i] / total;
+    current_cycle_.fraction[3] += e.rot.sum() / total;
+    ++current_cycle_samples_;
+  }
+  if (k % spc == 0) {
+    // Only cycles sampled whole under the present parameters count.
+    if (current_cycle_samples_ == spc) {
+      CycleMeans m = current_cycle_;
+      m.energy /= spc;
+      m.gamma /= spc;
+      for (double& f : m.fraction) f /= spc;
+      cycles_.push_back(m);
+    }
+    current_cycle_ = {};
+    current_cycle_.cycle = -1;
+    current_cycle_samples_ = 0;
+  }
+
+  std::vector<Vec3> velocities;
+  sim_->velocities(velocities);
+  velocity_pool_.push_back(std::move(velocities));
+  box_velocity_pool_.push_back(e.box_v);
+  while (velocity_pool_.size() > 1 && velocity_pool_.size() * scene_.n > velocity_pool_values) {
+    velocity_pool_.pop_front();
+    box_velocity_pool_.pop_front();
+  }
+}
+
+bool Session::run_to(double target, const std::atomic<bool>* interrupt, std::uint64_t collision_target) {
+  const int spc = scene_.samples_per_cycle;
+  const double snap = 1e-9;  // a target this close to a sample instant is that instant
+  for (;;) {
+    if (interrupt && interrupt->load()) return false;
+    const double t_sample = static_cast<double>(next_sample_) / spc;
+    const bool sample = t_sample <= target + snap;
+    const double t_next = sample ? t_sample : target;
+    sim_->run_until(std::max(sim_->time(), t_next - time_origin_));
+    if (sample) {
+      take_sample();
+      ++next_sample_;
+      if (collision_target > 0 && counts().collisions() >= collision_target) return true;
+      if (std::abs(t_sample - target) <= snap) return true;
+    } else {
+      return true;
+    }
+  }
+}
+
+bool Session::run_cycles(double cycles, const std::atomic<bool>* interrupt) {
+  if (!(cycles >= 0) || !std::isfinite(cycles)) throw ShellError("the number of cycles must be finite and >= 0");
+  return run_to(time() + cycles, interrupt, 0);
+}
+
+bool Session::run_collisions(std::uint64_t collisions, const std::atomic<bool>* interrupt) {
+  if (collisions == 0) return true;
+  return run_to(INFINITY, interrupt, counts().collisions() + collisions);
+}
+
+}  // namespace shaker

@@ -1,0 +1,264 @@
+// `save` and `restore`: the state of a shell session in one HDF5 file. The layout is run.h5's
+// (H5MD 1.1, one particle frame), so `shaker render` can draw a saved state, plus a
+// /shaker_state group with what a continuation needs that H5MD has no place for:
+//
+//   /h5md                                  version = [1, 1]; /h5md/creator name, version
+//   /parameters                            N, L, lambda, q, law, phase, x_boundary, lateral, name
+//   /particles/all/position/{step,time,value[1][N][3]}   box frame (x relative to the box)
+//   /particles/all/velocity/...            lab frame
+//   /particles/all/angular_velocity/...    rough spheres only
+//   /shaker_state                          time, sample_index, shaker_phase (the saw-tooth's
+//                                          phase at that time), box_x, collision counts,
+//                                          scene (TOML text), scene_source, overrides
+//
+// Restoring builds a new engine whose t = 0 is the saved instant, with the shaker's phase set so
+// that the box stands where it stood and moves as it moved: a valid continuation, not a replay
+// of the same round-off (the event times are computed from another origin).
+#include <H5Cpp.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "shaker/shell.hpp"
+#include "shaker/version.hpp"
+
+namespace shaker {
+namespace {
+
+const char* law_name(ShakerLaw law) {
+  return law == ShakerLaw::Sawtooth ? "sawtooth" : law == ShakerLaw::Sine ? "sine" : "none";
+}
+
+void write_attribute(H5::H5Object& where, const std::string& name, double value) {
+  where.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace()).write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+void write_attribute(H5::H5Object& where, const std::string& name, const std::string& value) {
+  const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  where.createAttribute(name, type, H5::DataSpace()).write(type, value);
+}
+
+double read_number(const H5::H5Object& where, const std::string& name) {
+  if (!where.attrExists(name)) throw std::runtime_error("attribute " + name + " is missing");
+  double value = 0;
+  where.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &value);
+  return value;
+}
+std::string read_text(const H5::H5Object& where, const std::string& name) {
+  if (!where.attrExists(name)) throw std::runtime_error("attribute " + name + " is missing");
+  H5::Attribute attribute = where.openAttribute(name);
+  std::string value;
+  attribute.read(attribute.getStrType(), value);
+  return value;
+}
+
+// One frame of an H5MD time-dependent element.
+void write_element(H5::Group& parent, const std::string& name, double time, const std::vector<Vec3>& rows) {
+  H5::Group group = parent.createGroup(name);
+  const hsize_t one = 1;
+  const long long step = 0;
+  group.createDataSet("step", H5::PredType::NATIVE_INT64, H5::DataSpace(1, &one))
+      .write(&step, H5::PredType::NATIVE_INT64);
+  group.createDataSet("time", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &one))
+      .write(&time, H5::PredType::NATIVE_DOUBLE);
+  const hsize_t dims[3] = {1, rows.size(), 3};
+  std::vector<double> flat;
+  flat.reserve(rows.size() * 3);
+  for (const Vec3& r : rows) flat.insert(flat.end(), {r.x(), r.y(), r.z()});
+  group.createDataSet("value", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(3, dims))
+      .write(flat.data(), H5::PredType::NATIVE_DOUBLE);
+}
+
+std::vector<Vec3> read_element(const H5::H5File& file, const std::string& path, long n) {
+  H5::DataSet set = file.openDataSet(path);
+  H5::DataSpace space = set.getSpace();
+  hsize_t dims[3] = {0, 0, 0};
+  if (space.getSimpleExtentNdims() != 3) throw std::runtime_error(path + " is not [frames][N][3]");
+  space.getSimpleExtentDims(dims);
+  if (dims[0] < 1 || dims[1] != static_cast<hsize_t>(n) || dims[2] != 3)
+    throw std::runtime_error(fmt::format("{} holds {}x{}x{} values, not 1x{}x3", path, dims[0], dims[1], dims[2], n));
+  const hsize_t offset[3] = {dims[0] - 1, 0, 0}, count[3] = {1, dims[1], 3};  // the last frame
+  space.selectHyperslab(H5S_SELECT_SET, count, offset);
+  H5::DataSpace memory(3, count);
+  std::vector<double> flat(dims[1] * 3);
+  set.read(flat.data(), H5::PredType::NATIVE_DOUBLE, memory, space);
+  std::vector<Vec3> rows(dims[1]);
+  for (hsize_t i = 0; i < dims[1]; ++i) rows[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+  return rows;
+}
+
+std::string join_lines(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
+}
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+}  // namespace
+
+void Session::save(const std::string& path) const {
+  const SystemConfig& config = sim_->config();
+  const double t_engine = sim_->time();
+  const double L = config.box_side;
+  const double box_x = sim_->box().X(t_engine);
+  std::vector<Vec3> position, velocity, spin;
+  sim_->positions(position);
+  sim_->velocities(velocity);
+  sim_->spins(spin);
+  // Box frame, inside [0, L] on every axis (periodic axes wrapped).
+  for (Vec3& r : position) {
+    r.x() -= box_x;
+    if (config.periodic_x) r.x() -= L * std::floor(r.x() / L);
+    if (config.periodic_yz)
+      for (int axis : {1, 2}) r[axis] -= L * std::floor(r[axis] / L);
+  }
+  const double shaker_phase = config.phase + t_engine - std::floor(config.phase + t_engine);
+  const double t = time();
+  const CollisionCounts c = counts();
+
+  H5::Exception::dontPrint();
+  const std::filesystem::path target(path), temporary(path + ".tmp");
+  try {
+    {
+      H5::H5File file(temporary.string(), H5F_ACC_TRUNC);
+      H5::Group h5md = file.createGroup("h5md");
+      const int version[2] = {1, 1};
+      const hsize_t two = 2;
+      h5md.createAttribute("version", H5::PredType::NATIVE_INT, H5::DataSpace(1, &two))
+          .write(H5::PredType::NATIVE_INT, version);
+      H5::Group creator = h5md.createGroup("creator");
+      write_attribute(creator, "name", std::string("shaker shell"));
+      write_attribute(creator, "version", std::string(shaker::version));
+
+      H5::Group parameters = file.createGroup("parameters");
+      write_attribute(parameters, "N", static_cast<double>(config.n));
+      write_attribute(parameters, "L", L);
+      write_attribute(parameters, "lambda", config.lambda);
+      write_attribute(parameters, "q", config.restitution.q);
+      write_attribute(parameters, "eps", config.restitution.eps);
+      write_attribute(parameters, "eps_w", config.restitution.eps_w);
+      write_attribute(parameters, "beta", config.restitution.beta);
+      write_attribute(parameters, "beta_w", config.restitution.beta_w);
+      write_attribute(parameters, "law", std::string(law_name(config.law)));
+      // run.h5's convention: X(t) = lambda tri(t + phase) at the frame's time t.
+      write_attribute(parameters, "phase", shaker_phase - t - std::floor(shaker_phase - t));
+      write_attribute(parameters, "x_boundary", std::string(config.periodic_x ? "periodic" : "walls"));
+      write_attribute(parameters, "lateral", std::string(config.periodic_yz ? "periodic" : "walls"));
+      write_attribute(parameters, "name", scene_.name);
+
+      H5::Group particles = file.createGroup("particles");
+      H5::Group all = particles.createGroup("all");
+      H5::Group box = all.createGroup("box");
+      write_attribute(box, "boundary", std::string(config.periodic_x ? "periodic" : "none"));
+      const hsize_t three = 3;
+      const double edges[3] = {L, L, L};
+      box.createDataSet("edges", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &three))
+          .write(edges, H5::PredType::NATIVE_DOUBLE);
+      write_element(all, "position", t, position);
+      write_element(all, "velocity", t, velocity);
+      if (config.rough) write_element(all, "angular_velocity", t, spin);
+
+      H5::Group state = file.createGroup("shaker_state");
+      write_attribute(state, "time", t);
+      write_attribute(state, "sample_index", static_cast<double>(next_sample_));
+      write_attribute(state, "samples_per_cycle", static_cast<double>(scene_.samples_per_cycle));
+      write_attribute(state, "shaker_phase", shaker_phase);
+      write_attribute(state, "box_x", box_x);
+      write_attribute(state, "pair_collisions", static_cast<double>(c.pair));
+      write_attribute(state, "x_wall_low_collisions", static_cast<double>(c.wall_x_low));
+      write_attribute(state, "x_wall_high_collisions", static_cast<double>(c.wall_x_high));
+      write_attribute(state, "lateral_wall_collisions", static_cast<double>(c.wall_lateral));
+      write_attribute(state, "scene", toml_);
+      write_attribute(state, "scene_source", source_name_);
+      write_attribute(state, "overrides", join_lines(overrides_));
+    }
+    std::filesystem::rename(temporary, target);
+  } catch (const H5::Exception& e) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw ShellError(fmt::format("cannot write '{}': {}", path, e.getDetailMsg()));
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw ShellError(fmt::format("cannot write '{}': {}", path, e.code().message()));
+  }
+}
+
+void Session::restore(const std::string& path) {
+  H5::Exception::dontPrint();
+  if (!std::filesystem::exists(path)) throw ShellError(fmt::format("'{}' does not exist", path));
+  try {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    if (!file.nameExists("shaker_state"))
+      throw std::runtime_error("it has no /shaker_state group (not saved by `shaker shell`?)");
+    const H5::Group state = file.openGroup("shaker_state");
+    const H5::Group parameters = file.openGroup("parameters");
+    const std::string toml = read_text(state, "scene"), source = read_text(state, "scene_source");
+    const std::vector<std::string> overrides = split_lines(read_text(state, "overrides"));
+    auto points = parse_scene(toml, source, overrides);
+    if (points.size() != 1) throw std::runtime_error("its scene is a sweep");
+    Scene scene = points.front().scene;
+    const long n = static_cast<long>(read_number(parameters, "N"));
+    if (n != scene.n) throw std::runtime_error(fmt::format("it holds {} spheres but its scene says {}", n, scene.n));
+
+    InitialState initial;
+    initial.position = read_element(file, "particles/all/position/value", n);
+    initial.velocity = read_element(file, "particles/all/velocity/value", n);
+    SystemConfig config = scene.system_config();
+    if (config.rough) {
+      if (!file.nameExists("particles/all/angular_velocity"))
+        throw std::runtime_error("its scene has rough spheres but it holds no angular_velocity");
+      initial.spin = read_element(file, "particles/all/angular_velocity/value", n);
+    }
+    const std::string law = read_text(parameters, "law");
+    config.law = law == "sine" ? ShakerLaw::Sine : law == "none" ? ShakerLaw::None : ShakerLaw::Sawtooth;
+    config.lambda = read_number(parameters, "lambda");
+    config.phase = read_number(state, "shaker_phase");
+    // Round-off of the lab-to-box subtraction must not put a sphere outside its walls.
+    const double a = 0.5, L = config.box_side;
+    for (Vec3& r : initial.position)
+      for (int axis = 0; axis < 3; ++axis) {
+        const bool walled = axis == 0 ? !config.periodic_x : !config.periodic_yz;
+        if (walled) r[axis] = std::clamp(r[axis], a, L - a);
+      }
+
+    auto sim = make_simulation(config, initial);
+    const double t = read_number(state, "time");
+    const int spc = static_cast<int>(read_number(state, "samples_per_cycle"));
+    if (spc != scene.samples_per_cycle) throw std::runtime_error("its samples_per_cycle disagrees with its scene");
+    CollisionCounts counts;
+    counts.pair = static_cast<std::uint64_t>(read_number(state, "pair_collisions"));
+    counts.wall_x_low = static_cast<std::uint64_t>(read_number(state, "x_wall_low_collisions"));
+    counts.wall_x_high = static_cast<std::uint64_t>(read_number(state, "x_wall_high_collisions"));
+    counts.wall_lateral = static_cast<std::uint64_t>(read_number(state, "lateral_wall_collisions"));
+
+    sim_ = std::move(sim);
+    scene_ = std::move(scene);
+    toml_ = toml;
+    source_name_ = source;
+    overrides_ = overrides;
+    pending_.clear();
+    time_origin_ = t;
+    counts_origin_ = counts;
+    next_sample_ = static_cast<long>(read_number(state, "sample_index"));
+    samples_.clear();
+    EnergySample first = sim_->energies();
+    first.time = t;
+    samples_.push_back(first);
+    restart_statistics();
+  } catch (const H5::Exception& e) {
+    throw ShellError(fmt::format("cannot restore '{}': {}", path, e.getDetailMsg()));
+  } catch (const SceneError& e) {
+    throw ShellError(fmt::format("cannot restore '{}': its scene: {}", path, e.what()));
+  } catch (const std::runtime_error& e) {
+    throw ShellError(fmt::format("cannot restore '{}': {}", path, e.what()));
+  }
+}
+
+}  // namespace shaker
