@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -36,11 +37,15 @@ std::string run_report(const RunResult& r) {
   if (r.steady) {
     out += "steady-state means over whole cycles (standard errors by blocking):\n";
     const char* rows[][2] = {{"E*", "E"}, {"T*", "T"}, {"E_xx*", "E_xx"}, {"E_yy*", "E_yy"}, {"E_zz*", "E_zz"},
-                             {"Gamma", "Gamma"}, {"E_rot*", "E_rot"}, {"Gamma_rot", "Gamma_rot"}, {"Z (virial)", "Z_virial"}};
+                             {"Gamma", "Gamma"}, {"E_rot*", "E_rot"}, {"E_rx*", "E_rx"}, {"E_ry*", "E_ry"},
+                             {"E_rz*", "E_rz"}, {"Gamma_rot", "Gamma_rot"}, {"E_rot/E_tr", "rot_over_trans"},
+                             {"Z (virial)", "Z_virial"}};
     for (const auto& row : rows) {
       auto it = r.means.find(row[1]);
       if (it == r.means.end()) continue;
-      if (std::string(row[1]) == "E_rot" && !s.rough()) continue;
+      const std::string key = row[1];
+      const bool rotational = key.rfind("E_r", 0) == 0 || key == "Gamma_rot" || key == "rot_over_trans";
+      if (rotational && !s.rough()) continue;
       if (std::string(row[1]) == "Z_virial" && s.law != ShakerLaw::None) continue;
       out += fmt::format("  {:<11} {}\n", row[0], format_estimate(it->second));
     }
@@ -61,13 +66,27 @@ std::string run_report(const RunResult& r) {
   return out;
 }
 
+namespace {
+// Sweeps with rough points get the rotational columns too.
+bool any_rough(const std::vector<SweepRow>& rows) {
+  return std::any_of(rows.begin(), rows.end(), [](const SweepRow& row) { return row.result.scene.rough(); });
+}
+}  // namespace
+
 std::string sweep_csv(const std::vector<SweepRow>& rows) {
-  std::string out = "label,N,lambda,rho,eps,E,E_err,T,T_err,E_xx,E_xx_err,E_yy,E_yy_err,E_zz,E_zz_err,Gamma,Gamma_err,"
-                    "pair_collisions,collisions_per_sphere,cycles,wall_seconds,status\n";
+  const bool rough = any_rough(rows);
+  std::string out = "label,N,lambda,rho,eps,";
+  if (rough) out += "beta,beta_w,";
+  out += "E,E_err,T,T_err,E_xx,E_xx_err,E_yy,E_yy_err,E_zz,E_zz_err,Gamma,Gamma_err,";
+  if (rough) out += "E_rot,E_rot_err,Gamma_rot,Gamma_rot_err,rot_over_trans,rot_over_trans_err,";
+  out += "pair_collisions,collisions_per_sphere,cycles,wall_seconds,status\n";
   for (const auto& row : rows) {
     const RunResult& r = row.result;
     out += fmt::format("{},{},{},{},{}", row.label, r.scene.n, r.scene.amplitude(), r.scene.rho, r.scene.restitution.eps);
-    for (const char* k : {"E", "T", "E_xx", "E_yy", "E_zz", "Gamma"}) {
+    if (rough) out += fmt::format(",{},{}", r.scene.restitution.beta, r.scene.restitution.beta_w);
+    std::vector<const char*> keys = {"E", "T", "E_xx", "E_yy", "E_zz", "Gamma"};
+    if (rough) keys.insert(keys.end(), {"E_rot", "Gamma_rot", "rot_over_trans"});
+    for (const char* k : keys) {
       auto it = r.means.find(k);
       if (r.steady && it != r.means.end()) out += fmt::format(",{:.10g},{:.3g}", it->second.mean, it->second.error);
       else out += ",,";
@@ -83,17 +102,30 @@ std::string sweep_markdown(const std::vector<SweepRow>& rows, const std::string&
   out += "Steady-state means over whole cycles with blocking standard errors. E_ii* are lab-frame (the paper's);\n"
          "E_com,xx* is the x energy about the centre-of-mass velocity, which removes the bulk motion with the box.\n"
          "E*(balance) is the balance model's prediction (docs/theory.md).\n\n";
-  out += "| run | N | λ | ρ | E* | T* | E_xx* | E_yy* | E_zz* | Γ | E_com,xx* | E*(balance) | collisions (averaging) | per sphere | cycles (eq. + av.) | wall s | status |\n";
-  out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const bool rough = any_rough(rows);
+  if (rough)
+    out += "Rough points: β, β_w the tangential restitutions; E_rot* the rotational energy per sphere, Γ_rot its\n"
+           "equipartition ratio 3 (E_ry + E_rz) / (2 E_rot), E_rot/E_tr the ratio of rotational to translational energy.\n"
+           "E* and T* are then the total energy and the translational temperature (2/3) E_tr*.\n\n";
+  out += std::string("| run | N | λ | ρ |") + (rough ? " β | β_w |" : "") + " E* | T* | E_xx* | E_yy* | E_zz* | Γ |" +
+         (rough ? " E_rot* | Γ_rot | E_rot/E_tr |" : "") +
+         " E_com,xx* | E*(balance) | collisions (averaging) | per sphere | cycles (eq. + av.) | wall s | status |\n";
+  out += std::string("|---|---|---|---|") + (rough ? "---|---|" : "") + "---|---|---|---|---|---|" +
+         (rough ? "---|---|---|" : "") + "---|---|---|---|---|---|---|\n";
   for (const auto& row : rows) {
     const RunResult& r = row.result;
     const auto th = theory_predictions(r.scene);
     const std::string balance = th.is_null() || th["balance"]["E_star"].is_null()
                                     ? "—" : fmt::format("{:.4g}", th["balance"]["E_star"].get<double>());
-    out += fmt::format("| {} | {} | {:g} | {:g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} | {} + {} | {:.1f} | {} |\n",
-                       row.label, r.scene.n, r.scene.amplitude(), r.scene.rho, mean_or_dash(r, "E"),
+    const std::string restitution =
+        rough ? fmt::format(" {:g} | {:g} |", r.scene.restitution.beta, r.scene.restitution.beta_w) : "";
+    const std::string rotation = rough ? fmt::format(" {} | {} | {} |", mean_or_dash(r, "E_rot"), mean_or_dash(r, "Gamma_rot"),
+                                                     mean_or_dash(r, "rot_over_trans"))
+                                       : "";
+    out += fmt::format("| {} | {} | {:g} | {:g} |{} {} | {} | {} | {} | {} | {} |{} {} | {} | {} | {:.0f} | {} + {} | {:.1f} | {} |\n",
+                       row.label, r.scene.n, r.scene.amplitude(), r.scene.rho, restitution, mean_or_dash(r, "E"),
                        mean_or_dash(r, "T"), mean_or_dash(r, "E_xx"), mean_or_dash(r, "E_yy"),
-                       mean_or_dash(r, "E_zz"), mean_or_dash(r, "Gamma"), mean_or_dash(r, "E_com_xx"), balance,
+                       mean_or_dash(r, "E_zz"), mean_or_dash(r, "Gamma"), rotation, mean_or_dash(r, "E_com_xx"), balance,
                        r.counts_averaging.pair,
                        2.0 * r.counts_averaging.pair / r.scene.n, r.equilibration_cycles, r.averaging_cycles,
                        r.wall_seconds, r.status);
