@@ -5,6 +5,7 @@ if(PKG_CONFIG_FOUND)
 endif()
 
 add_library(shaker_shell STATIC
+  command_helpers.cpp
   command_line.cpp
   inspect_commands.cpp
   line_reader.cpp

@@ -33,7 +33,7 @@ void add_picture_commands(std::vector<Command>& table);    // snapshot, plot
 void add_state_commands(std::vector<Command>& table);      // save, restore
 
 // Throws ShellError unless `words` has between `least` and `most` arguments.
-void expect_arguments(const Command& command, const Words& words, std::size_t least, std::size_t most);
+void expect_arguments(const std::string& command, const Words& words, std::size_t least, std::size_t most);
 
 // "1.234 +- 0.005" with digits to match the error.
 std::string format_estimate(double mean, double error);

@@ -97,7 +97,7 @@ void hist(Context& c, const Words& w) {
 }
 
 void theory(Context& c, const Words& w) {
-  expect_arguments({"theory"}, w, 0, 0);
+  expect_arguments("theory", w, 0, 0);
   const Session& s = c.session;
   // The scene holds the applied keys: its law and amplitude are those of the running shaker.
   const nlohmann::json predictions = theory_predictions(s.scene());

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 
 namespace shaker::shell {
@@ -68,14 +69,21 @@ void add_parameter_commands(std::vector<Command>& table) {
          try {
            c.out << c.session.set(full_key(key), value) << "\n";
          } catch (const SceneError& e) {
-           throw ShellError(fmt::format("set {}: {}", e.key.empty() ? key : e.key, e.reason));
+           std::string reason = e.reason;
+           if (reason.rfind("unknown key", 0) == 0) {
+             std::vector<std::string> keys;
+             for (const auto& doc : scene_keys()) keys.push_back(doc.key);
+             if (const std::string near = closest_name(full_key(key), keys); !near.empty())
+               reason = fmt::format("unknown key (did you mean {}?)", near);
+           }
+           throw ShellError(fmt::format("set {}: {}", e.key.empty() ? key : e.key, reason));
          }
        }});
   table.push_back({"rebuild", "rebuild", "a new system with the pending keys, from its initial state",
                    "Applies the keys that `set` kept pending (system.N, system.rho, ...) and starts again\n"
                    "from the scene's initial state: time 0, nothing measured.",
                    [](Context& c, const Words& w) {
-                     expect_arguments({"rebuild"}, w, 0, 0);
+                     expect_arguments("rebuild", w, 0, 0);
                      const auto pending = c.session.pending();
                      c.session.rebuild();
                      c.out << "rebuilt " << describe(c.session)

@@ -19,7 +19,7 @@ void require_png(const std::string& path) {
 }
 
 void snapshot(Context& c, const Words& w) {
-  expect_arguments({"snapshot"}, w, 1, 1);
+  expect_arguments("snapshot", w, 1, 1);
   require_png(w[0]);
   const Session& s = c.session;
   const std::filesystem::path target(w[0]);
@@ -64,7 +64,7 @@ void snapshot(Context& c, const Words& w) {
 }
 
 void plot(Context& c, const Words& w) {
-  expect_arguments({"plot"}, w, 1, 1);
+  expect_arguments("plot", w, 1, 1);
   require_png(w[0]);
   const Session& s = c.session;
   const auto& samples = s.samples();

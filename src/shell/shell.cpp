@@ -34,7 +34,7 @@ std::vector<Command> make_table() {
   shell::add_picture_commands(t);
   shell::add_state_commands(t);
   t.push_back({"help", "help [COMMAND]", "list the commands, or explain one", "", [](shell::Context& c, const shell::Words& w) {
-                 shell::expect_arguments({"help"}, w, 0, 1);
+                 shell::expect_arguments("help", w, 0, 1);
                  if (w.empty()) {
                    for (const auto& command : table()) c.out << fmt::format("  {:<34} {}\n", command.usage, command.summary);
                    c.out << "Commands can be separated by ';'. `help COMMAND` tells more.\n";
@@ -46,7 +46,7 @@ std::vector<Command> make_table() {
                  if (!command->details.empty()) c.out << command->details << "\n";
                }});
   t.push_back({"quit", "quit", "leave the shell (also exit, or Ctrl-D)", "", [](shell::Context& c, const shell::Words& w) {
-                 shell::expect_arguments({"quit"}, w, 0, 0);
+                 shell::expect_arguments("quit", w, 0, 0);
                  c.quit = true;
                }});
   return t;

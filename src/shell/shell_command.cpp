@@ -57,7 +57,8 @@ CLI::App* add_shell_command(CLI::App& app) {
   cmd->add_option("scene", o.scene, "scene file to start from (default: every key at its default)");
   cmd->add_option("--set", o.sets, "override a scene key, e.g. --set system.N=200 (repeatable)");
   cmd->add_option("-c,--command", o.commands,
-                  "run these commands (separated by ';', or -c repeated) instead of reading a prompt");
+                  "run these commands (separated by ';', or -c repeated) instead of reading a prompt")
+      ->allow_extra_args(false);  // one line per -c, also when it reads like a subcommand ("-c theory")
   cmd->add_flag("--no-echo", o.no_echo, "do not print each command before its output (scripts and pipes)");
   cmd->footer("Commands: load, set, rebuild, run, status, hist, theory, snapshot, plot, save, restore, help, quit.\n"
               "`shaker shell < session.txt` replays a session: the same commands give the same numbers.");

@@ -14,7 +14,7 @@ void add_state_commands(std::vector<Command>& table) {
                    "every applied key, so that `restore FILE.h5` (here or in another session) continues from\n"
                    "it, and `shaker render` can draw it. Keys pending a rebuild are not saved.",
                    [](Context& c, const Words& w) {
-                     expect_arguments({"save"}, w, 1, 1);
+                     expect_arguments("save", w, 1, 1);
                      c.session.save(w[0]);
                      c.out << fmt::format("saved t = {:.6g} ({} spheres) to {}\n", c.session.time(),
                                           c.session.scene().n, w[0]);
@@ -23,7 +23,7 @@ void add_state_commands(std::vector<Command>& table) {
                    "Replaces the system with the one saved in FILE.h5: same spheres, velocities, spins, time,\n"
                    "shaker position and parameters. The running means restart.",
                    [](Context& c, const Words& w) {
-                     expect_arguments({"restore"}, w, 1, 1);
+                     expect_arguments("restore", w, 1, 1);
                      c.session.restore(w[0]);
                      c.out << fmt::format("restored t = {:.6g}, {} spheres, E* = {:.6g} from {}\n", c.session.time(),
                                           c.session.scene().n, c.session.energies().total(), w[0]);
