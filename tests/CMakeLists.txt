@@ -13,10 +13,12 @@ add_executable(test_shaker
   test_run.cpp
   test_rough.cpp
   test_pictures.cpp
+  test_shell.cpp
 )
 target_compile_definitions(test_shaker PRIVATE SHAKER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_shaker PRIVATE shaker_core Catch2::Catch2 ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(test_shaker PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_shaker PRIVATE shaker_shell)  # test_shell.cpp
 set_source_files_properties(test_run.cpp test_rough.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)
 if(TARGET shaker_render)
   # The test binary is not beside the plugin; the picture tests point the loader at it.
@@ -67,3 +69,25 @@ expect_shaker(render_bad_every 105 "" "--every" render ${data} --every 0)
 expect_shaker(figure_unknown_number 1 "" "'4' is not a figure this program draws \\(choose 2, 3, 5, 6, 7, 8, 9, 10, 11, 12 or all\\)" figure 4)
 expect_shaker(figure_not_a_number 1 "" "'eleven' is not a figure" figure eleven)
 expect_shaker(figure_missing_scenes 1 "" "fig8\\.toml: cannot be opened" figure 8 --scenes /nonexistent/scenes --out figure-test)
+
+# The shell and the live view (issue 8): sessions from -c and from a pipe with checked output,
+# errors that do not end them, a prompt under tmux, and `shaker view` under Xvfb (those two are
+# skipped, with a message, where tmux or xvfb-run and xdotool are missing; setup.sh installs them).
+expect_shaker(shell_commands 0 "> run 2 cycles\nt = 2 \\(cycle 2\\).*running means over 2 whole cycles since t = 0.*E\\* +[0-9.]+ \\+- [0-9.]+" ""
+              shell --set system.N=100 -c "run 2 cycles" -c "status")
+expect_shaker(shell_error_goes_on 1 "t = 1 \\(cycle 1\\)" "unknown command 'rn': did you mean run\\?.*set system\\.rho: 2 is outside"
+              shell --set system.N=100 -c "rn 2 cycles" -c "set system.rho 2" -c "run 1 cycles")
+expect_shaker(shell_live_lambda 0 "> set lambda 0\nshaker\\.lambda = 0 from t = 1 on.*> theory\n.*theory: the kinetic theory is that of a moving" ""
+              shell --set system.N=100 -c "run 1 cycles" -c "set lambda 0" -c "theory")
+expect_shaker(shell_bad_scene 1 "" "nowhere\\.toml: cannot be opened" shell nowhere.toml)
+expect_shaker(view_without_display 1 "" "view needs a display, and DISPLAY is not set" view)
+set_tests_properties("cli: view_without_display" PROPERTIES ENVIRONMENT "DISPLAY=")
+add_test(NAME "cli: shell_replays_a_piped_session"
+         COMMAND ${CMAKE_COMMAND} -DSHAKER=$<TARGET_FILE:shaker> -DSESSION=${CMAKE_CURRENT_SOURCE_DIR}/shell/session.txt
+                 -DSCENE=${PROJECT_SOURCE_DIR}/scenes/demo.toml
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/shell-test -P ${CMAKE_CURRENT_SOURCE_DIR}/shell/replay_session.cmake)
+set_tests_properties("cli: shell_replays_a_piped_session" PROPERTIES ENVIRONMENT "DISPLAY=")
+add_test(NAME "cli: shell_under_tmux" COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-shell-tmux.sh $<TARGET_FILE:shaker>)
+add_test(NAME "cli: view_under_xvfb" COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-view-xvfb.sh $<TARGET_FILE:shaker>
+                                             ${CMAKE_CURRENT_BINARY_DIR}/view-test)
+set_tests_properties("cli: shell_under_tmux" "cli: view_under_xvfb" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)

@@ -1,0 +1,31 @@
+# Pipes tests/shell/session.txt (with SCENE as demo.toml) into `shaker shell` twice, in WORK, and checks that both replays
+# print the same numbers, that the mistyped command was reported without ending the session,
+# and that the pictures and the saved state were written.
+file(REMOVE_RECURSE ${WORK})
+foreach(replay a b)
+  file(MAKE_DIRECTORY ${WORK}/${replay})
+  configure_file(${SCENE} ${WORK}/${replay}/demo.toml COPYONLY)
+  execute_process(COMMAND ${SHAKER} shell INPUT_FILE ${SESSION} WORKING_DIRECTORY ${WORK}/${replay}
+                  RESULT_VARIABLE code OUTPUT_VARIABLE out_${replay} ERROR_VARIABLE err_${replay})
+  if(NOT code EQUAL 1)
+    message(FATAL_ERROR "replay ${replay}: exit '${code}', expected 1 (one mistyped command)\n${out_${replay}}\n${err_${replay}}")
+  endif()
+  foreach(file state.h5 frame.png fractions.png)
+    if(NOT EXISTS ${WORK}/${replay}/${file})
+      message(FATAL_ERROR "replay ${replay} left no ${file}\n${out_${replay}}\n${err_${replay}}")
+    endif()
+  endforeach()
+endforeach()
+if(NOT out_a STREQUAL out_b)
+  message(FATAL_ERROR "two replays of the same session differ:\n--- a\n${out_a}\n--- b\n${out_b}")
+endif()
+foreach(expected "loaded demo: N = 120" "running means over 3 whole cycles" "system.rho = 0.3 needs a new system"
+                 "balance  E\\* = [0-9.]+" "restored t = " "> plot fractions.png\nplot fractions.png")
+  if(NOT out_a MATCHES "${expected}")
+    message(FATAL_ERROR "the replay does not show '${expected}':\n${out_a}")
+  endif()
+endforeach()
+if(NOT err_a MATCHES "unknown command 'stauts': did you mean status\\?")
+  message(FATAL_ERROR "the mistyped command was not reported:\n${err_a}")
+endif()
+message(STATUS "${out_a}")
