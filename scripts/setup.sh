@@ -9,6 +9,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libhdf5-dev catch2 libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglew-dev fonts-dejavu-core ffmpeg
+  libedit-dev xvfb xauth xdotool tmux  # shaker shell's prompt; its tmux and shaker view's Xvfb tests
 )
 missing=()
 for p in "${packages[@]}"; do
