@@ -196,6 +196,7 @@ class LiveWindow {
     chart_.reset();
     chart_ = std::make_unique<EnergyChart>(chart_renderer_);
     chart_->begin(info_);
+    last_charted_ = -1;  // a chart without a sample is an error to VTK: the next show() adds one
   }
 
   void show(const Frame& frame) {
@@ -241,6 +242,7 @@ class LiveWindow {
   std::chrono::steady_clock::time_point started_;
   bool paused_ = false;
   double lambda_ = 0, last_time_ = 0, last_charted_ = -1;
+
   int screenshots_ = 0;
 };
 

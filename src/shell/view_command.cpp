@@ -61,7 +61,7 @@ class SessionSource final : public LiveSource {
     if (lambda < 1e-3 * (initial_lambda_ > 0 ? initial_lambda_ : 1.0)) lambda = 0;
     try {
       if (session_.simulation().config().law == ShakerLaw::None && lambda > 0) session_.set("shaker.law", "sawtooth");
-      const std::string said = session_.set("shaker.lambda", fmt::format("{}", lambda));
+      const std::string said = session_.set("shaker.lambda", fmt::format("{:.6g}", lambda));
       std::cout << fmt::format("t = {:.4g}: {}\n", session_.time(), said) << std::flush;
     } catch (const std::exception& e) {
       std::cout << "cannot change the amplitude: " << e.what() << "\n" << std::flush;
