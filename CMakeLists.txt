@@ -14,6 +14,11 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 
 option(SHAKER_RENDER "Build the VTK render plugin" ON)
 option(SHAKER_TESTS "Build the tests" ON)
+option(SHAKER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(SHAKER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)

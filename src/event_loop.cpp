@@ -27,6 +27,7 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const InitialState& state
     spin_.resize(n, Vec3::Zero());
   }
   if (config.wall_rule == WallRule::Paper) last_offgoing_.assign(n, 0);
+  if (config.tc > 0) last_pair_time_.assign(n, -kInf);
   bounds_.assign(n, Boundary{});
   pairs_.assign(n, PairEvent{});
   id_.resize(n);
@@ -193,6 +194,7 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
   const std::int32_t self = static_cast<std::int32_t>(i);
   const double now = now_;
   const double vix = s.v.x(), viy = s.v.y(), viz = s.v.z();
+  const double speed = std::abs(vix) + std::abs(viy) + std::abs(viz);  // scale for touching pairs
   double dt_best = best.time - now;
   std::int32_t partner = -1;
   auto scan = [&](int cell, double rx, double ry, double rz) {
@@ -202,13 +204,7 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
       const double lag = now - b.t;
       const double dx = rx - (b.r.x() + b.v.x() * lag), dy = ry - (b.r.y() + b.v.y() * lag),
                    dz = rz - (b.r.z() + b.v.z() * lag);
-      const double bb = dx * vx + dy * vy + dz * vz;
-      if (bb >= 0 || j == self) continue;  // receding (or itself): the common early exit
-      const double c = dx * dx + dy * dy + dz * dz - 1.0;
-      const double v2 = vx * vx + vy * vy + vz * vz;
-      const double disc = bb * bb - v2 * c;
-      if (disc <= 0 && c > 0) continue;
-      const double dt = c <= 0 ? 0.0 : c / (-bb + std::sqrt(disc));
+      const double dt = j == self ? kInf : pair_contact_delay(dx, dy, dz, vx, vy, vz, speed);
       if (dt < dt_best) {
         dt_best = dt;
         partner = j;
@@ -264,7 +260,7 @@ void EventLoop<Rule>::run_until(double t_abs) {
       cross_cell(i, bounds_[i].dim, bounds_[i].side);
     }
     if (++events_since_reorder_ > kReorderEventsPerSphere * spheres_.size()) reorder();
-    // Inelastic collapse: events pile up at one instant.
+    // Inelastic collapse: events pile up at one instant, or on a few spheres.
     if (now_ > stall_time_ + 1e-12) {
       stall_time_ = now_;
       stall_events_ = 0;
@@ -274,6 +270,7 @@ void EventLoop<Rule>::run_until(double t_abs) {
           "in less than 1e-12 cycles; lower the density, raise eps, or set system.tc",
           time(), id_[i]));
     }
+    if (++events_since_collapse_check_ >= kCollapseCheckEvents) check_collapse();
   }
   now_ = std::max(now_, t_end);
   if (now_ > kRebaseAfter) rebase();
@@ -287,16 +284,24 @@ void EventLoop<Rule>::collide_pair(std::uint32_t i, std::uint32_t j) {
   advance(b);
   const Vec3 dr = minimum_image(a.r - b.r);
   const Vec3 n = dr.normalized();
+  double eps = rule_.r.eps;
+  if (!last_pair_time_.empty()) {
+    if (now_ - last_pair_time_[i] < config_.tc || now_ - last_pair_time_[j] < config_.tc) {
+      eps = 1.0;
+      ++counts_.tc_elastic;
+    }
+    last_pair_time_[i] = last_pair_time_[j] = now_;
+  }
   double before = a.v.squaredNorm() + b.v.squaredNorm();
   Vec3 J;
   if constexpr (Rule::has_spin) {
     const double Iq = rule_.r.q * 0.25;
     before += Iq * (spin_[i].squaredNorm() + spin_[j].squaredNorm());
-    J = rule_.pair(a.v, spin_[i], b.v, spin_[j], n, rule_.r.eps);
+    J = rule_.pair(a.v, spin_[i], b.v, spin_[j], n, eps);
     sums_.pair_energy += 0.5 * (a.v.squaredNorm() + b.v.squaredNorm() +
                                 Iq * (spin_[i].squaredNorm() + spin_[j].squaredNorm()) - before);
   } else {
-    J = rule_.pair(a.v, b.v, n, rule_.r.eps);
+    J = rule_.pair(a.v, b.v, n, eps);
     sums_.pair_energy += 0.5 * (a.v.squaredNorm() + b.v.squaredNorm() - before);
   }
   sums_.virial += J.dot(dr);
@@ -394,6 +399,34 @@ Vec3 EventLoop<Rule>::minimum_image(Vec3 d) const {
   return d;
 }
 
+// A collapsing cluster takes nearly all the events: look for spheres with a million velocity
+// changes since the last check and a hundred times the average.
+template <class Rule>
+void EventLoop<Rule>::check_collapse() {
+  events_since_collapse_check_ = 0;
+  if (counts_at_check_.size() != spheres_.size()) counts_at_check_.assign(spheres_.size(), 0);
+  std::uint64_t total = 0;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> busiest;  // (changes, id)
+  for (std::uint32_t k = 0; k < spheres_.size(); ++k) {
+    const std::uint32_t id = id_[k];
+    const std::uint32_t changes = spheres_[k].count - counts_at_check_[id];  // wraps safely
+    counts_at_check_[id] = spheres_[k].count;
+    total += changes;
+    if (changes > 1'000'000) busiest.emplace_back(changes, id);
+  }
+  const double mean = static_cast<double>(total) / spheres_.size();
+  if (busiest.empty() || busiest.front().first < 100 * mean) return;
+  std::sort(busiest.rbegin(), busiest.rend());
+  std::string who;
+  for (std::size_t k = 0; k < std::min<std::size_t>(busiest.size(), 5); ++k)
+    who += fmt::format("{}{} ({} collisions)", k ? ", " : "", busiest[k].second, busiest[k].first);
+  throw NumericalError(fmt::format(
+      "inelastic collapse near t = {:.10g}: spheres {}{} collided more than 10^6 times each since the "
+      "last check, {:.0f} times the average; lower the density, raise eps, or set system.tc (e.g. 1e-5)",
+      time(), who, busiest.size() > 5 ? fmt::format(" and {} more", busiest.size() - 5) : "",
+      busiest.front().first / std::max(mean, 1.0)));
+}
+
 template <class Rule>
 void EventLoop<Rule>::check_sphere(std::uint32_t i) const {
   const Sphere& s = spheres_[i];
@@ -444,6 +477,7 @@ void EventLoop<Rule>::rebase() {
   now_ -= shift;
   stall_time_ -= shift;
   origin_ += static_cast<long>(shift);
+  for (double& t : last_pair_time_) t -= shift;
   resynchronise();
 }
 
@@ -474,6 +508,7 @@ void EventLoop<Rule>::reorder() {
   permute(id_);
   permute(spin_);
   permute(last_offgoing_);
+  permute(last_pair_time_);
   std::fill(head_.begin(), head_.end(), -1);
   for (std::uint32_t i = static_cast<std::uint32_t>(n); i-- > 0;) link(i, spheres_[i].cell);
   resynchronise();

@@ -110,6 +110,7 @@ class EventLoop final : public Simulation {
   void collide_wall(std::uint32_t i, int dim, int side);
   void cross_cell(std::uint32_t i, int dim, int side);
   void check_sphere(std::uint32_t i) const;
+  void check_collapse();
   void rebase();
   void reorder();
   void resynchronise();  // every sphere to now_, every event predicted afresh
@@ -125,6 +126,7 @@ class EventLoop final : public Simulation {
   std::vector<Vec3> spin_;               // angular velocities, rough spheres only
   std::vector<Boundary> bounds_;
   std::vector<PairEvent> pairs_;
+  std::vector<double> last_pair_time_;      // TC model only: time of each sphere's last pair collision
   std::vector<std::int8_t> last_offgoing_;  // paper wall rule: x-wall side of the last hit if off-going
   EventQueue queue_;
   int nc_[3];
@@ -138,6 +140,9 @@ class EventLoop final : public Simulation {
   Accumulators sums_;
   double stall_time_ = -1;
   std::uint64_t events_since_reorder_ = 0;
+  std::uint64_t events_since_collapse_check_ = 0;
+  std::vector<std::uint32_t> counts_at_check_;  // by id
+  static constexpr std::uint64_t kCollapseCheckEvents = 1 << 23;
   std::uint64_t stall_events_ = 0;
 };
 

@@ -31,6 +31,7 @@ SystemConfig Scene::system_config() const {
   c.phase = phase;
   c.wall_rule = wall_rule;
   c.cell_size = cell_size;
+  c.tc = tc;
   c.check_overlaps = check_overlaps;
   return c;
 }
@@ -168,6 +169,9 @@ const std::vector<Key>& keys() {
                        [](Scene& s, const std::string& x) { s.wall_rule = x == "paper" ? WallRule::Paper : WallRule::Exact; },
                        "\"exact\"", {"exact", "paper"},
                        "x-wall impacts: exact reflection in the wall frame, or the paper's rule (3c) for double collisions"));
+    k.push_back(real("system.tc", &Scene::tc, "0 (off)", 0, 1e6, false,
+                     "TC model (Luding and McNamara 1998): a sphere-sphere collision within tc cycles of "
+                     "either sphere's previous one is elastic, which prevents inelastic collapse"));
     k.push_back(real("system.cell_size", &Scene::cell_size, "0 (automatic)", 0, 1e6, false,
                      "minimum cell side in sigma (>= 1 when set); 0 chooses from the density"));
     k.push_back(choice("shaker.law",

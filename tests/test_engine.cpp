@@ -235,3 +235,22 @@ TEST_CASE("the shaker can be changed mid-run without the box jumping", "[engine]
     law = "none"
   )")->set_shaker(ShakerLaw::Sawtooth, 1.0), std::invalid_argument);
 }
+
+TEST_CASE("the TC model keeps a sticky dense gas from collapsing", "[engine]") {
+  // eps = 0 at rho = 0.8: without tc, clusters form whose collisions pile up without end.
+  auto sim = simulation_from(R"(
+    [system]
+    N = 500
+    rho = 0.8
+    eps = 0.0
+    tc = 1e-4
+    x_boundary = "periodic"
+    lateral = "periodic"
+    [shaker]
+    law = "none"
+  )");
+  REQUIRE_NOTHROW(sim->run_until(5.0));
+  CHECK(sim->counts().tc_elastic > 0);
+  CHECK(sim->counts().tc_elastic < sim->counts().pair);
+  CHECK(sim->min_pair_distance() >= 1.0 - 1e-9);
+}

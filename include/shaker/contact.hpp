@@ -1,5 +1,5 @@
 #pragma once
-// When two spheres of unit diameter, separated by dr and with relative velocity dv, touch.
+// When two spheres of unit diameter, separated by d and with relative velocity u, touch.
 #include <cmath>
 #include <limits>
 
@@ -7,16 +7,26 @@
 
 namespace shaker {
 
-// Delay until |dr + dv t| = 1 while approaching; infinity if they recede or miss, 0 if they
-// already touch (round-off) and approach. c / (-b + sqrt(disc)) avoids cancellation.
-inline double pair_contact_delay(const Vec3& dr, const Vec3& dv) {
-  const double b = dr.dot(dv);
-  if (b >= 0) return std::numeric_limits<double>::infinity();
-  const double c = dr.squaredNorm() - 1.0;
-  if (c <= 0) return 0.0;
-  const double disc = b * b - dv.squaredNorm() * c;
+// Two spheres already in contact (round-off puts them a hair inside) collide again only if
+// they approach faster than this fraction of `speed_scale`: slower, they are moving together
+// (after a sticking collision, say) and a "collision" would just flip round-off for ever.
+inline constexpr double kTouchingApproach = 1e-10;
+
+// Delay until |d + u t| = 1 while approaching, in components (the event loop's hot path);
+// infinity if they recede or miss, 0 if they already touch and truly approach.
+inline double pair_contact_delay(double dx, double dy, double dz, double ux, double uy, double uz,
+                                 double speed_scale) {
+  const double b = dx * ux + dy * uy + dz * uz;
+  if (b >= 0) return std::numeric_limits<double>::infinity();  // receding: the common exit
+  const double c = dx * dx + dy * dy + dz * dz - 1.0;
+  if (c <= 0) return b < -kTouchingApproach * speed_scale ? 0.0 : std::numeric_limits<double>::infinity();
+  const double disc = b * b - (ux * ux + uy * uy + uz * uz) * c;
   if (disc <= 0) return std::numeric_limits<double>::infinity();
-  return c / (-b + std::sqrt(disc));
+  return c / (-b + std::sqrt(disc));  // this form avoids cancellation
+}
+
+inline double pair_contact_delay(const Vec3& d, const Vec3& u, double speed_scale = 1.0) {
+  return pair_contact_delay(d.x(), d.y(), d.z(), u.x(), u.y(), u.z(), speed_scale);
 }
 
 }  // namespace shaker

@@ -32,6 +32,7 @@ struct Scene {
   std::string lateral = "walls";      // walls | periodic
   WallRule wall_rule = WallRule::Exact;
   double cell_size = 0;               // 0: automatic
+  double tc = 0;                      // TC model duration; 0: off
 
   // [shaker]
   ShakerLaw law = ShakerLaw::Sawtooth;

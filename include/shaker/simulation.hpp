@@ -28,6 +28,7 @@ struct SystemConfig {
   double phase = 0;
   WallRule wall_rule = WallRule::Exact;
   double cell_size = 0;        // minimum cell side; 0 picks one from the density
+  double tc = 0;               // TC model: pair collisions within tc of a sphere's last are elastic
   bool check_overlaps = false; // debug: check every event for overlaps and escapes
 };
 
@@ -44,6 +45,7 @@ struct CollisionCounts {
   std::uint64_t wall_lateral = 0;                 // y and z walls
   std::uint64_t cell_crossings = 0;
   std::uint64_t stale = 0;                        // events found invalid when popped
+  std::uint64_t tc_elastic = 0;                   // pair collisions made elastic by the TC model
   std::uint64_t collisions() const { return pair + wall_x_low + wall_x_high + wall_lateral; }
   std::uint64_t events() const { return collisions() + cell_crossings + stale; }
 };
