@@ -7,7 +7,7 @@
 #include <H5Cpp.h>
 
 #include <array>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -733,11 +733,19 @@ TEST_CASE("a rough run writes rotational energies, Gamma_rot, E_rot/E_trans and 
 
 // ------------------------------------------------------------------ cost (on demand only)
 
+namespace {
+double thread_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+}  // namespace
+
 TEST_CASE("cost of rotation per collision: smooth engine, rough engine at beta = -1, and rough spheres", "[.][rough-cost]") {
   // Not a test: timings for bench/rough_cost.md. The rough engine at beta = -1 follows the
   // smooth trajectory bit for bit, so the difference between those two is what storing and
-  // updating spins costs; beta = beta_w = 1 adds real rough dynamics. Each is timed over the same
-  // collisions, interleaved and repeated so that the minimum is not a moment of load.
+  // updating spins costs; beta = beta_w = 1 adds real rough dynamics. Each is timed in CPU time
+  // of this thread (the machine is shared), interleaved and repeated; the minimum is reported.
   //   build-rough/tests/test_shaker "[rough-cost]"
   struct Case {
     const char* label;
@@ -782,15 +790,15 @@ TEST_CASE("cost of rotation per collision: smooth engine, rough engine at beta =
     const SystemConfig configs[3] = {smooth_scene.system_config(), spin_cfg, rough_scene.system_config()};
     const InitialState states[3] = {make_initial_state(smooth_scene), make_initial_state(smooth_scene), make_initial_state(rough_scene)};
     double best[3] = {INFINITY, INFINITY, INFINITY};
-    const double per_sphere = 200;
+    const double per_sphere = 100;
     for (int repeat = 0; repeat < 5; ++repeat)
       for (int k = 0; k < 3; ++k) {
         auto sim = make_simulation(configs[k], states[k]);
         run_collisions(*sim, static_cast<std::uint64_t>(5 * smooth_scene.n), 0.01);  // melt
         const auto c0 = sim->counts().collisions();
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = thread_seconds();
         run_collisions(*sim, static_cast<std::uint64_t>(per_sphere * smooth_scene.n), 0.01);
-        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double secs = thread_seconds() - t0;
         best[k] = std::min(best[k], 1e9 * secs / static_cast<double>(sim->counts().collisions() - c0));
       }
     std::printf("| %s | %.0f | %.0f (%+.1f%%) | %.0f (%+.1f%%) |\n", c.label, best[0], best[1], 100 * (best[1] / best[0] - 1),
