@@ -7,7 +7,8 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${1:-60}
 
 echo "== unit tests under ASan + UBSan"
-cmake -S "$here" -B "$here/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHAKER_RENDER=OFF -DSHAKER_SANITIZE=ON >/dev/null
+# -O1: a quick build that still runs the tests at a useful speed.
+cmake -S "$here" -B "$here/build-asan" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" -DSHAKER_RENDER=OFF -DSHAKER_SANITIZE=ON >/dev/null
 cmake --build "$here/build-asan" -j"$(nproc)" --target test_shaker test_theory
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 # The [physics] cases are long statistical runs; the rest exercise every code path.

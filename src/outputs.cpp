@@ -65,7 +65,7 @@ nlohmann::json estimate_json(const Estimate& e) {
 nlohmann::json counts_json(const CollisionCounts& c) {
   return {{"pair", c.pair},           {"wall_x_low", c.wall_x_low}, {"wall_x_high", c.wall_x_high},
           {"oncoming", c.oncoming},   {"offgoing", c.offgoing},     {"paper_double", c.paper_double},
-          {"wall_lateral", c.wall_lateral}, {"cell_crossings", c.cell_crossings}, {"stale_events", c.stale}};
+          {"wall_lateral", c.wall_lateral}, {"cell_crossings", c.cell_crossings}, {"stale_events", c.stale}, {"tc_elastic", c.tc_elastic}};
 }
 
 // `quantity` names what is binned in the header comment, `column` the first column.

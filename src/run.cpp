@@ -68,6 +68,7 @@ CollisionCounts minus(const CollisionCounts& a, const CollisionCounts& b) {
   d.wall_lateral = a.wall_lateral - b.wall_lateral;
   d.cell_crossings = a.cell_crossings - b.cell_crossings;
   d.stale = a.stale - b.stale;
+  d.tc_elastic = a.tc_elastic - b.tc_elastic;
   return d;
 }
 
@@ -292,7 +293,9 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
         const double pair_per_sphere = 2.0 * (counts_now.pair - counts_at_start.pair) / static_cast<double>(n);
         bool finished = false;
         if (scene.averaging_cycles > 0) finished = averaged >= scene.averaging_cycles;
-        else if (scene.collisions_per_sphere > 0) finished = pair_per_sphere >= scene.collisions_per_sphere;
+        else if (scene.collisions_per_sphere > 0)
+          // Enough cycles too, for the blocking errors and the drift test to mean something.
+          finished = pair_per_sphere >= scene.collisions_per_sphere && averaged >= scene.min_averaging_cycles;
         else if (scene.target_error > 0) {
           if (averaged >= 2 * W && averaged % static_cast<long>(W) == 0) {
             const auto E = column("E");

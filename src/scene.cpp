@@ -205,6 +205,8 @@ const std::vector<Key>& keys() {
                      "cycles averaged (0: decided by collisions_per_sphere or target_error, else 200)"));
     k.push_back(real("schedule.collisions_per_sphere", &Scene::collisions_per_sphere, "0", 0, 1e9, false,
                      "average until this many sphere-sphere collisions per sphere (whole cycles)"));
+    k.push_back(real("schedule.min_averaging_cycles", &Scene::min_averaging_cycles, "50", 0, 1e9, false,
+                     "with collisions_per_sphere: average at least this many cycles as well"));
     k.push_back(real("schedule.target_error", &Scene::target_error, "0", 0, 1, false,
                      "average until the relative standard error of E* is below this"));
     k.push_back(real("schedule.max_cycles", &Scene::max_cycles, "1e5", 1, 1e12, false,

@@ -49,6 +49,7 @@ struct Scene {
   double equilibration_cycles = -1;   // < 0: automatic
   double averaging_cycles = 0;
   double collisions_per_sphere = 0;
+  double min_averaging_cycles = 50;
   double target_error = 0;
   double max_cycles = 1e5;
   int samples_per_cycle = 20;
