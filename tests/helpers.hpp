@@ -1,5 +1,8 @@
 #pragma once
 // Builds systems for tests straight from scene keys, as a user's scene would.
+#include <unistd.h>
+
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +19,16 @@ inline Scene scene_from(const std::string& toml, const std::vector<std::string>&
 inline std::unique_ptr<Simulation> simulation_from(const std::string& toml, const std::vector<std::string>& sets = {}) {
   const Scene s = scene_from(toml, sets);
   return make_simulation(s.system_config(), make_initial_state(s));
+}
+
+// An empty scratch folder for `name`, one per process, so that two test runs (two build
+// trees, or ctest -j) never share one.
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("shaker-test-" + std::to_string(::getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 // Advances in steps of dt until at least `collisions` collisions have happened.

@@ -37,11 +37,6 @@ samples_per_cycle = 10
 histograms = false
 )";
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("shaker-test-pictures-" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
-}
 
 // Width and height from a PNG's IHDR chunk; {0, 0} when the file is not a PNG.
 std::pair<int, int> png_size(const std::filesystem::path& png) {

@@ -648,11 +648,6 @@ TEST_CASE("initial energy in chosen components: translational and rotational sha
 // ------------------------------------------------------------------ outputs
 
 namespace {
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("shaker-test-" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
-}
 std::string first_line_starting(const std::filesystem::path& file, const std::string& prefix) {
   std::ifstream in(file);
   for (std::string line; std::getline(in, line);)

@@ -19,11 +19,6 @@ using namespace shaker::test;
 
 namespace {
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("shaker-test-" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
-}
 
 nlohmann::json read_json(const std::filesystem::path& p) {
   std::ifstream in(p);

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include <catch2/catch.hpp>
+
+#include "helpers.hpp"
 #include <fmt/format.h>
 
 #include "shaker/shell.hpp"
@@ -30,8 +32,7 @@ void small_system(Shell& shell, std::vector<std::string> sets = {}) {
 }
 
 std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "shaker-test-shell";
-  std::filesystem::create_directories(dir);
+  static const auto dir = shaker::test::fresh_dir("shell");
   return dir / name;
 }
 
