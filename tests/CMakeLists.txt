@@ -91,3 +91,7 @@ add_test(NAME "cli: shell_under_tmux" COMMAND bash ${PROJECT_SOURCE_DIR}/scripts
 add_test(NAME "cli: view_under_xvfb" COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-view-xvfb.sh $<TARGET_FILE:shaker>
                                              ${CMAKE_CURRENT_BINARY_DIR}/view-test)
 set_tests_properties("cli: shell_under_tmux" "cli: view_under_xvfb" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+# Inputs the scene fuzzer found (scripts/sanitize-and-fuzz.sh): a clean error, never a crash.
+expect_shaker(fuzz_bad_table_key 1 "" "bad_table_key\\.toml: line 24: .*parsing key" run ${data}/fuzz/bad_table_key.toml)
+expect_shaker(fuzz_bad_unicode_value 1 "" "bad_unicode_value\\.toml: line 6: .*parsing value" run ${data}/fuzz/bad_unicode_value.toml)
