@@ -66,42 +66,37 @@ std::vector<GammaPoints> table1_gamma(const FigureContext& ctx, bool all_amplitu
   return by_n;
 }
 
+// Gamma of the two system sizes against x, with the equipartition line across the data.
+std::filesystem::path gamma_chart(const FigureContext& ctx, int number, const std::vector<GammaPoints>& by_n,
+                                  const std::string& title, const std::string& x_title,
+                                  const std::string& label_100, const std::string& label_500) {
+  ChartSpec c;
+  c.title = title;
+  c.x_title = x_title;
+  c.y_title = gamma_title;
+  c.log_x = true;
+  c.width = 1200;
+  c.height = 800;
+  c.series.push_back(marker_series(label_100, by_n[0].x, by_n[0].gamma));
+  c.series.push_back(marker_series(label_500, by_n[1].x, by_n[1].gamma));
+  double x0 = INFINITY, x1 = 0;
+  for (const auto& p : by_n)
+    for (double x : p.x) x0 = std::min(x0, x), x1 = std::max(x1, x);
+  c.series.push_back(level("equipartition, Γ = 1", 1.0, x0, x1));
+  return write_figure(ctx, number, c);
+}
+
 }  // namespace
 
 std::filesystem::path figure9(const FigureContext& ctx) {
-  const auto by_n = table1_gamma(ctx, false, false);
-  ChartSpec c;
-  c.title = "Γ against box side (λ = 1 σ, ε = 0.9, ρ = 0.01 to 0.99)";
-  c.x_title = "box side L = (N / ρ)^(1/3) [σ]";
-  c.y_title = gamma_title;
-  c.log_x = true;
-  c.width = 1200;
-  c.height = 800;
-  c.series.push_back(marker_series("N = 100 (runs 1-11)", by_n[0].x, by_n[0].gamma));
-  c.series.push_back(marker_series("N = 500 (runs 12-21)", by_n[1].x, by_n[1].gamma));
-  double x0 = INFINITY, x1 = 0;
-  for (const auto& p : by_n)
-    for (double x : p.x) x0 = std::min(x0, x), x1 = std::max(x1, x);
-  c.series.push_back(level("equipartition, Γ = 1", 1.0, x0, x1));
-  return write_figure(ctx, 9, c);
+  return gamma_chart(ctx, 9, table1_gamma(ctx, false, false), "Γ against box side (λ = 1 σ, ε = 0.9, ρ = 0.01 to 0.99)",
+                     "box side L = (N / ρ)^(1/3) [σ]", "N = 100 (runs 1-11)", "N = 500 (runs 12-21)");
 }
 
 std::filesystem::path figure10(const FigureContext& ctx) {
-  const auto by_n = table1_gamma(ctx, true, true);
-  ChartSpec c;
-  c.title = "Γ against λ / Λ, Λ = ρ^(-1/3) (all 27 runs of Table 1, ε = 0.9)";
-  c.x_title = "λ / Λ = λ ρ^(1/3)";
-  c.y_title = gamma_title;
-  c.log_x = true;
-  c.width = 1200;
-  c.height = 800;
-  c.series.push_back(marker_series("N = 100", by_n[0].x, by_n[0].gamma));
-  c.series.push_back(marker_series("N = 500", by_n[1].x, by_n[1].gamma));
-  double x0 = INFINITY, x1 = 0;
-  for (const auto& p : by_n)
-    for (double x : p.x) x0 = std::min(x0, x), x1 = std::max(x1, x);
-  c.series.push_back(level("equipartition, Γ = 1", 1.0, x0, x1));
-  return write_figure(ctx, 10, c);
+  return gamma_chart(ctx, 10, table1_gamma(ctx, true, true),
+                     "Γ against λ / Λ, Λ = ρ^(-1/3) (all 27 runs of Table 1, ε = 0.9)", "λ / Λ = λ ρ^(1/3)",
+                     "N = 100", "N = 500");
 }
 
 }  // namespace shaker::figures
