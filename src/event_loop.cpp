@@ -229,8 +229,7 @@ template <class Rule>
 void EventLoop<Rule>::predict(std::uint32_t i) {
   advance(spheres_[i]);  // predictions start from the sphere's state now
   predict_boundary(i);
-  pairs_[i] = PairEvent{};
-  scan_pairs(i, true);
+  rescan_pairs(i);
   schedule(i);
 }
 
@@ -250,8 +249,7 @@ void EventLoop<Rule>::run_until(double t_abs) {
         // The partner has changed course since: look again (the boundary event still holds).
         ++counts_.stale;
         advance(spheres_[i]);
-        pairs_[i] = PairEvent{};
-        scan_pairs(i, true);
+        rescan_pairs(i);
         schedule(i);
       }
     } else if (bounds_[i].kind == kWall) {
@@ -386,8 +384,7 @@ void EventLoop<Rule>::cross_cell(std::uint32_t i, int dim, int side) {
   if (valid) {
     scan_pairs(i, false, dim, side);
   } else {
-    pairs_[i] = PairEvent{};
-    scan_pairs(i, true);
+    rescan_pairs(i);
   }
   schedule(i);
 }

@@ -105,6 +105,10 @@ class EventLoop final : public Simulation {
   void predict_boundary(std::uint32_t i);
   // Pair contacts with the 27 surrounding cells, or only the face (dim, side) just entered.
   void scan_pairs(std::uint32_t i, bool whole_stencil, int dim = 0, int side = 0);
+  void rescan_pairs(std::uint32_t i) {  // forget the pair prediction and look at all 27 cells
+    pairs_[i] = PairEvent{};
+    scan_pairs(i, true);
+  }
   void schedule(std::uint32_t i) { queue_.update(i, std::min(bounds_[i].time, pairs_[i].time)); }
   void collide_pair(std::uint32_t i, std::uint32_t j);
   void collide_wall(std::uint32_t i, int dim, int side);
