@@ -4,6 +4,8 @@ add_library(shaker_core STATIC
   charts.cpp
   csv_table.cpp
   event_loop.cpp
+  event_loop_checkpoint.cpp
+  checkpoint.cpp
   initial_state.cpp
   outputs.cpp
   h5md_reader.cpp

@@ -39,6 +39,19 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const InitialState& state
 
 template <class Rule>
 void EventLoop<Rule>::build_cells() {
+  build_grid();
+  next_.assign(spheres_.size(), -1);
+  prev_.assign(spheres_.size(), -1);
+  const double X = box_.X(now_);
+  for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
+    Vec3 p = spheres_[i].r;
+    p.x() -= X;
+    link(i, cell_of(p));
+  }
+}
+
+template <class Rule>
+void EventLoop<Rule>::build_grid() {
   const double n = static_cast<double>(spheres_.size());
   const double rho = n / (L_ * L_ * L_);
   // About one sphere per cell at low density keeps crossings rare; never below sigma.
@@ -71,14 +84,6 @@ void EventLoop<Rule>::build_cells() {
         for (int dim = 0; dim < 3; ++dim)
           if (d[dim] != 0) face_offsets_[dim][d[dim] > 0].push_back(offset);
       }
-  next_.assign(spheres_.size(), -1);
-  prev_.assign(spheres_.size(), -1);
-  const double X = box_.X(now_);
-  for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
-    Vec3 p = spheres_[i].r;
-    p.x() -= X;
-    link(i, cell_of(p));
-  }
 }
 
 template <class Rule>

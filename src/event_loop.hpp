@@ -25,6 +25,9 @@ template <class Rule>
 class EventLoop final : public Simulation {
  public:
   EventLoop(const SystemConfig& config, const InitialState& state);
+  // From a checkpoint (src/event_loop_checkpoint.cpp): everything as saved, nothing re-predicted.
+  EventLoop(const SystemConfig& config, const CheckpointReader& in, const std::string& group);
+  void save(CheckpointWriter& out, const std::string& group) const override;
 
   const SystemConfig& config() const override { return config_; }
   const BoxMotion& box() const override { return box_; }
@@ -77,7 +80,8 @@ class EventLoop final : public Simulation {
   };
 
   // Geometry and cells.
-  void build_cells();
+  void build_grid();   // cell counts, sides and stencil offsets
+  void build_cells();  // the grid, and every sphere linked into its cell
   std::array<int, 3> cell_coords(int cell) const {
     return {cell / (nc_[1] * nc_[2]), (cell / nc_[2]) % nc_[1], cell % nc_[2]};
   }

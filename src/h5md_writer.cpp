@@ -4,22 +4,20 @@
 // the box displacement, so lab-frame x = position x + observables/box_x at the same time.
 #include <H5Cpp.h>
 
-#include <mutex>
-
 #include <fmt/format.h>
 
+#include "hdf5_lock.hpp"
 #include "shaker/outputs.hpp"
 #include "shaker/version.hpp"
 
 namespace shaker {
 
-namespace {
-
-// Debian's HDF5 is built without thread safety: a sweep's runs share one lock for every call.
 std::mutex& hdf5_lock() {
   static std::mutex m;
   return m;
 }
+
+namespace {
 
 // A time-dependent H5MD element: step, time and value datasets, each extended by one row.
 class Element {

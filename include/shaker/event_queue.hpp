@@ -21,6 +21,31 @@ class EventQueue {
   std::uint32_t top() const { return heap_[0].id; }
   double top_time() const { return heap_[0].time; }
   double time(std::uint32_t i) const { return heap_[slot_[i]].time; }
+  // Checkpoints: the heap as it stands (times and ids in heap order), and back; import
+  // refuses anything that is not a heap over every id exactly once.
+  void export_to(std::vector<double>& times, std::vector<std::uint32_t>& ids) const {
+    times.clear();
+    ids.clear();
+    for (const Entry& e : heap_) {
+      times.push_back(e.time);
+      ids.push_back(e.id);
+    }
+  }
+  bool import_from(const std::vector<double>& times, const std::vector<std::uint32_t>& ids) {
+    const std::size_t n = ids.size();
+    if (times.size() != n) return false;
+    std::vector<std::uint32_t> slot(n, static_cast<std::uint32_t>(n));
+    std::vector<Entry> heap(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (ids[k] >= n || slot[ids[k]] != n || times[k] != times[k]) return false;  // out of range, twice, NaN
+      slot[ids[k]] = static_cast<std::uint32_t>(k);
+      heap[k] = {times[k], ids[k]};
+      if (k > 0 && less(heap[k], heap[(k - 1) / kArity])) return false;
+    }
+    heap_.swap(heap);
+    slot_.swap(slot);
+    return true;
+  }
   void update(std::uint32_t i, double t) {
     const std::size_t k = slot_[i];
     const double old = heap_[k].time;

@@ -48,6 +48,14 @@ struct CollisionCounts {
   std::uint64_t tc_elastic = 0;                   // pair collisions made elastic by the TC model
   std::uint64_t collisions() const { return pair + wall_x_low + wall_x_high + wall_lateral; }
   std::uint64_t events() const { return collisions() + cell_crossings + stale; }
+  // All counters in declaration order (checkpoints).
+  std::vector<std::uint64_t> values() const {
+    return {pair, wall_x_low, wall_x_high, oncoming, offgoing, paper_double, wall_lateral, cell_crossings, stale, tc_elastic};
+  }
+  static CollisionCounts from_values(const std::vector<std::uint64_t>& v) {
+    return {v.at(0), v.at(1), v.at(2), v.at(3), v.at(4), v.at(5), v.at(6), v.at(7), v.at(8), v.at(9)};
+  }
+  static constexpr std::size_t kValues = 10;
 };
 
 // Running sums over all events since the start (or the last reset).
@@ -56,6 +64,9 @@ struct Accumulators {
   double wall_energy = 0;      // kinetic energy put in by walls (negative: taken out)
   double pair_energy = 0;      // kinetic energy change in sphere-sphere collisions (<= 0)
 };
+
+class CheckpointWriter;
+class CheckpointReader;
 
 class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -85,8 +96,14 @@ class Simulation {
   // crossing event is predicted afresh. Throws std::invalid_argument if the change is
   // impossible (a moving shaker with a periodic x axis).
   virtual void set_shaker(ShakerLaw law, double lambda) = 0;
+  // The whole engine state, predictions and event queue included, under `group`: the engine
+  // restore_simulation() rebuilds from it continues bit for bit as this one would.
+  virtual void save(CheckpointWriter& out, const std::string& group) const = 0;
 };
 
 std::unique_ptr<Simulation> make_simulation(const SystemConfig& config, const InitialState& state);
+// Throws CheckpointError if the saved state is not one this config could have produced.
+std::unique_ptr<Simulation> restore_simulation(const SystemConfig& config, const CheckpointReader& in,
+                                               const std::string& group);
 
 }  // namespace shaker

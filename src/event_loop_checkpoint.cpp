@@ -1,0 +1,202 @@
+// The event loop's checkpoints: every member that the future depends on is saved as it stands
+// (sphere times, predictions, the heap and the cell lists included), so a restored engine needs
+// no re-prediction and continues bit for bit. Loading checks every invariant the event loop
+// relies on, so a damaged checkpoint is an error here and never a wrong run or a crash later.
+#include <cmath>
+
+#include "event_loop.hpp"
+#include "shaker/checkpoint.hpp"
+
+namespace shaker {
+
+namespace {
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const Vec3& x : v)
+    for (int d = 0; d < 3; ++d) out.push_back(x[d]);
+  return out;
+}
+
+std::vector<Vec3> vectors(const std::vector<double>& flat) {
+  std::vector<Vec3> out(flat.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+  return out;
+}
+
+bool finite(const std::vector<double>& v) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+}  // namespace
+
+template <class Rule>
+void EventLoop<Rule>::save(CheckpointWriter& out, const std::string& group) const {
+  const std::string g = group + "/";
+  std::vector<Vec3> r, v;
+  std::vector<double> t, bound_time, pair_time;
+  std::vector<std::uint32_t> count, partner_count;
+  std::vector<std::int32_t> cell, partner;
+  std::vector<std::int8_t> bound;  // kind, dim, side per sphere
+  for (std::size_t i = 0; i < spheres_.size(); ++i) {
+    const Sphere& s = spheres_[i];
+    r.push_back(s.r);
+    v.push_back(s.v);
+    t.push_back(s.t);
+    count.push_back(s.count);
+    cell.push_back(s.cell);
+    bound_time.push_back(bounds_[i].time);
+    bound.insert(bound.end(), {static_cast<std::int8_t>(bounds_[i].kind), bounds_[i].dim, bounds_[i].side});
+    pair_time.push_back(pairs_[i].time);
+    partner.push_back(pairs_[i].partner);
+    partner_count.push_back(pairs_[i].partner_count);
+  }
+  out.put(g + "r", flatten(r));
+  out.put(g + "v", flatten(v));
+  out.put(g + "t", t);
+  out.put(g + "count", count);
+  out.put(g + "cell", cell);
+  out.put(g + "id", id_);
+  out.put(g + "spin", flatten(spin_));
+  out.put(g + "boundary_time", bound_time);
+  out.put(g + "boundary", bound);
+  out.put(g + "pair_time", pair_time);
+  out.put(g + "partner", partner);
+  out.put(g + "partner_count", partner_count);
+  out.put(g + "last_pair_time", last_pair_time_);
+  out.put(g + "last_offgoing", last_offgoing_);
+  out.put(g + "counts_at_check", counts_at_check_);
+  out.put(g + "head", head_);
+  out.put(g + "next", next_);
+  out.put(g + "prev", prev_);
+  std::vector<double> heap_time;
+  std::vector<std::uint32_t> heap_id;
+  queue_.export_to(heap_time, heap_id);
+  out.put(g + "heap_time", heap_time);
+  out.put(g + "heap_id", heap_id);
+  out.put(g + "clock", std::vector<double>{now_, stall_time_, config_.lambda, config_.phase});
+  out.put(g + "origin", std::vector<std::int64_t>{origin_, static_cast<std::int64_t>(config_.law)});
+  out.put(g + "event_counters",
+          std::vector<std::uint64_t>{events_since_reorder_, events_since_collapse_check_, stall_events_});
+  out.put(g + "counts", counts_.values());
+  out.put(g + "sums", std::vector<double>{sums_.virial, sums_.wall_energy, sums_.pair_energy});
+  const Restitution& e = rule_.r;
+  out.put(g + "restitution", std::vector<double>{e.eps, e.beta, e.eps_w, e.beta_w, e.q});
+}
+
+template <class Rule>
+EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& in, const std::string& group)
+    : config_(config), L_(config.box_side), periodic_{config.periodic_x, config.periodic_yz, config.periodic_yz} {
+  const std::string g = group + "/";
+  const std::size_t n = static_cast<std::size_t>(config.n);
+  auto bad = [&](const char* name, const char* reason) { in.fail(g + name, reason); };
+  const auto clock = in.get<double>(g + "clock", 4);
+  const auto origin = in.get<std::int64_t>(g + "origin", 2);
+  if (!std::isfinite(clock[0]) || clock[0] < 0 || clock[0] > 2 * kRebaseAfter) bad("clock", "the time is out of range");
+  if (origin[1] < 0 || origin[1] > static_cast<std::int64_t>(ShakerLaw::None)) bad("origin", "unknown shaker law");
+  if (!std::isfinite(clock[2]) || clock[2] < 0 || !std::isfinite(clock[3])) bad("clock", "impossible shaker");
+  config_.law = static_cast<ShakerLaw>(origin[1]);
+  config_.lambda = clock[2];
+  config_.phase = clock[3];
+  box_ = BoxMotion(config_.law, config_.lambda, config_.phase);
+  now_ = clock[0];
+  stall_time_ = clock[1];
+  origin_ = origin[0];
+  const auto restitution = in.get<double>(g + "restitution", 5);
+  rule_.r = {restitution[0], restitution[1], restitution[2], restitution[3], restitution[4]};
+  config_.restitution = rule_.r;
+
+  const auto r = in.get<double>(g + "r", 3 * n), v = in.get<double>(g + "v", 3 * n), t = in.get<double>(g + "t", n);
+  if (!finite(r) || !finite(v) || !finite(t)) bad("r", "positions, velocities and times must be finite");
+  const auto count = in.get<std::uint32_t>(g + "count", n);
+  const auto cell = in.get<std::int32_t>(g + "cell", n);
+  id_ = in.get<std::uint32_t>(g + "id", n);
+  spheres_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Sphere& s = spheres_[i];
+    s.r = Vec3(r[3 * i], r[3 * i + 1], r[3 * i + 2]);
+    s.v = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    s.t = t[i];
+    if (s.t > now_) bad("t", "a sphere is ahead of the clock");
+    s.count = count[i];
+    s.cell = cell[i];
+  }
+  std::vector<bool> seen(n, false);
+  for (std::uint32_t id : id_) {
+    if (id >= n || seen[id]) bad("id", "not a permutation of the sphere ids");
+    seen[id] = true;
+  }
+  if constexpr (Rule::has_spin) {
+    const auto spin = in.get<double>(g + "spin", 3 * n);
+    if (!finite(spin)) bad("spin", "angular velocities must be finite");
+    spin_ = vectors(spin);
+  }
+
+  const auto bound_time = in.get<double>(g + "boundary_time", n);
+  const auto bound = in.get<std::int8_t>(g + "boundary", 3 * n);
+  const auto pair_time = in.get<double>(g + "pair_time", n);
+  const auto partner = in.get<std::int32_t>(g + "partner", n);
+  const auto partner_count = in.get<std::uint32_t>(g + "partner_count", n);
+  bounds_.resize(n);
+  pairs_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (bound[3 * i] != kWall && bound[3 * i] != kCell) bad("boundary", "unknown event kind");
+    if (bound[3 * i + 1] < 0 || bound[3 * i + 1] > 2 || std::abs(bound[3 * i + 2]) > 1) bad("boundary", "no such face");
+    bounds_[i] = {bound_time[i], static_cast<Kind>(bound[3 * i]), bound[3 * i + 1], bound[3 * i + 2]};
+    if (partner[i] < -1 || partner[i] >= static_cast<std::int32_t>(n) || partner[i] == static_cast<std::int32_t>(i))
+      bad("partner", "no such sphere");
+    pairs_[i] = {pair_time[i], partner[i], partner_count[i]};
+    if (std::isnan(bound_time[i]) || std::isnan(pair_time[i])) bad("pair_time", "an event time is NaN");
+  }
+  last_pair_time_ = in.get<double>(g + "last_pair_time", config.tc > 0 ? n : 0);
+  last_offgoing_ = in.get<std::int8_t>(g + "last_offgoing", config.wall_rule == WallRule::Paper ? n : 0);
+  counts_at_check_ = in.get<std::uint32_t>(g + "counts_at_check");
+  if (!counts_at_check_.empty() && counts_at_check_.size() != n) bad("counts_at_check", "one per sphere, or none");
+
+  build_grid();
+  head_ = in.get<std::int32_t>(g + "head", head_.size());
+  next_ = in.get<std::int32_t>(g + "next", n);
+  prev_ = in.get<std::int32_t>(g + "prev", n);
+  // Every sphere in the list of its own cell exactly once, linked both ways.
+  std::size_t linked = 0;
+  std::fill(seen.begin(), seen.end(), false);
+  for (std::size_t c = 0; c < head_.size(); ++c)
+    for (std::int32_t j = head_[c], before = -1; j != -1; before = j, j = next_[j]) {
+      if (j < 0 || j >= static_cast<std::int32_t>(n) || seen[j] || spheres_[j].cell != static_cast<std::int32_t>(c) ||
+          prev_[j] != before)
+        bad("next", "the cell lists are damaged");
+      seen[j] = true;
+      ++linked;
+    }
+  if (linked != n) bad("head", "not every sphere is in a cell list");
+
+  const auto heap_time = in.get<double>(g + "heap_time", n);
+  const auto heap_id = in.get<std::uint32_t>(g + "heap_id", n);
+  if (!queue_.import_from(heap_time, heap_id)) bad("heap_id", "not a valid event queue");
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (queue_.time(i) != std::min(bounds_[i].time, pairs_[i].time)) bad("heap_time", "disagrees with the predictions");
+
+  const auto counters = in.get<std::uint64_t>(g + "event_counters", 3);
+  events_since_reorder_ = counters[0];
+  events_since_collapse_check_ = counters[1];
+  stall_events_ = counters[2];
+  counts_ = CollisionCounts::from_values(in.get<std::uint64_t>(g + "counts", CollisionCounts::kValues));
+  const auto sums = in.get<double>(g + "sums", 3);
+  sums_ = {sums[0], sums[1], sums[2]};
+}
+
+std::unique_ptr<Simulation> restore_simulation(const SystemConfig& config, const CheckpointReader& in,
+                                               const std::string& group) {
+  if (config.rough) return std::make_unique<EventLoop<RoughRule>>(config, in, group);
+  return std::make_unique<EventLoop<SmoothRule>>(config, in, group);
+}
+
+template EventLoop<SmoothRule>::EventLoop(const SystemConfig&, const CheckpointReader&, const std::string&);
+template EventLoop<RoughRule>::EventLoop(const SystemConfig&, const CheckpointReader&, const std::string&);
+template void EventLoop<SmoothRule>::save(CheckpointWriter&, const std::string&) const;
+template void EventLoop<RoughRule>::save(CheckpointWriter&, const std::string&) const;
+
+}  // namespace shaker
