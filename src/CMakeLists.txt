@@ -12,6 +12,7 @@ add_library(shaker_core STATIC
   h5md_writer.cpp
   render_sinks.cpp
   run.cpp
+  run_checkpoint.cpp
   run_plot.cpp
   scene.cpp
   statistics.cpp

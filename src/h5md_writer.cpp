@@ -28,6 +28,23 @@ class Element {
     time_ = extendible(group_, "time", H5::PredType::NATIVE_DOUBLE, {});
     value_ = extendible(group_, "value", H5::PredType::NATIVE_DOUBLE, shape_);
   }
+  // An element an earlier run wrote, cut back to its first `rows` rows.
+  Element(H5::Group& parent, const std::string& name, std::vector<hsize_t> shape, hsize_t rows)
+      : shape_(std::move(shape)), rows_(rows) {
+    group_ = parent.openGroup(name);
+    step_ = group_.openDataSet("step");
+    time_ = group_.openDataSet("time");
+    value_ = group_.openDataSet("value");
+    for (H5::DataSet* ds : {&step_, &time_, &value_}) {
+      std::vector<hsize_t> dims(ds->getSpace().getSimpleExtentNdims());
+      ds->getSpace().getSimpleExtentDims(dims.data());
+      if (dims[0] < rows)
+        throw std::runtime_error(fmt::format("{}/{} holds {} rows, the checkpoint expects at least {}",
+                                             name, ds->getObjName(), dims[0], rows));
+      dims[0] = rows;
+      ds->extend(dims.data());  // H5Dset_extent: shrinks as well
+    }
+  }
   void append(long step, double time, const double* values) {
     append_row(step_, H5::PredType::NATIVE_INT64, {}, &step);
     append_row(time_, H5::PredType::NATIVE_DOUBLE, {}, &time);
@@ -158,6 +175,48 @@ H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::mak
   for (auto [name, value] : {std::pair{"samples_per_cycle", scene.samples_per_cycle}, std::pair{"rough", info.rough ? 1 : 0}})
     params.createAttribute(name, H5::PredType::NATIVE_INT, H5::DataSpace(H5S_SCALAR)).write(H5::PredType::NATIVE_INT, &value);
 }
+
+H5mdWriter::H5mdWriter(const Scene& scene, long samples, long frames) : impl_(std::make_unique<Impl>()) {
+  std::lock_guard lock(hdf5_lock());
+  auto& m = *impl_;
+  m.path = scene.out_dir / "run.h5";
+  m.tmp = scene.out_dir / "run.h5.tmp";
+  m.n = scene.n;
+  m.rough = scene.rough();
+  m.samples_per_cycle = scene.samples_per_cycle;
+  m.samples = samples;
+  m.frames = frames;
+  H5::Exception::dontPrint();
+  std::error_code ec;
+  // An interrupted run renamed its file into place; a killed one left the temporary file.
+  if (!std::filesystem::exists(m.tmp, ec) && std::filesystem::exists(m.path, ec)) std::filesystem::rename(m.path, m.tmp, ec);
+  try {
+    m.file = H5::H5File(m.tmp.string(), H5F_ACC_RDWR);
+    m.particles = m.file.openGroup("particles");
+    H5::Group all = m.particles.openGroup("all");
+    const std::vector<hsize_t> per_particle{static_cast<hsize_t>(m.n), 3};
+    const auto f = static_cast<hsize_t>(frames), k = static_cast<hsize_t>(samples);
+    m.position = std::make_unique<Element>(all, "position", per_particle, f);
+    m.velocity = std::make_unique<Element>(all, "velocity", per_particle, f);
+    if (m.rough) m.spin = std::make_unique<Element>(all, "angular_velocity", per_particle, f);
+    m.observables = m.file.openGroup("observables");
+    m.lab = std::make_unique<Element>(m.observables, "kinetic_energy_lab", std::vector<hsize_t>{3}, k);
+    m.box = std::make_unique<Element>(m.observables, "kinetic_energy_box", std::vector<hsize_t>{3}, k);
+    m.com = std::make_unique<Element>(m.observables, "kinetic_energy_com", std::vector<hsize_t>{3}, k);
+    if (m.rough) m.rot = std::make_unique<Element>(m.observables, "rotational_energy", std::vector<hsize_t>{3}, k);
+    m.box_x = std::make_unique<Element>(m.observables, "box_x", std::vector<hsize_t>{}, k);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("cannot resume '{}': {} (truncated or corrupted?)", m.tmp.string(), e.getDetailMsg()));
+  }
+}
+
+void H5mdWriter::flush() {
+  std::lock_guard lock(hdf5_lock());
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
+}
+
+long H5mdWriter::samples() const { return impl_->samples; }
+long H5mdWriter::frames() const { return impl_->frames; }
 
 H5mdWriter::~H5mdWriter() {
   std::lock_guard lock(hdf5_lock());

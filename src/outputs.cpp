@@ -38,6 +38,32 @@ TimeSeriesWriter::TimeSeriesWriter(const Scene& scene)
   out_.precision(10);
 }
 
+TimeSeriesWriter::TimeSeriesWriter(const Scene& scene, std::uint64_t bytes)
+    : enabled_(scene.timeseries), rough_(scene.rough()), path_(scene.out_dir / "timeseries.csv"),
+      tmp_(scene.out_dir / "timeseries.csv.tmp") {
+  if (!enabled_) return;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // An interrupted run renamed its file into place; a killed one left the temporary file.
+  if (!fs::exists(tmp_, ec) && fs::exists(path_, ec)) fs::rename(path_, tmp_, ec);
+  const auto size = fs::file_size(tmp_, ec);
+  if (ec || size < bytes)
+    throw std::runtime_error(fmt::format("cannot resume '{}': it holds {} bytes, the checkpoint expects at least {}",
+                                         path_.string(), ec ? 0 : size, bytes));
+  fs::resize_file(tmp_, bytes, ec);
+  out_.open(tmp_, std::ios::in | std::ios::out);  // no truncation; tellp() counts from the start
+  out_.seekp(static_cast<std::streamoff>(bytes));
+  if (ec || !out_) throw std::runtime_error(fmt::format("cannot write '{}'", tmp_.string()));
+  out_.precision(10);
+}
+
+std::uint64_t TimeSeriesWriter::flush() {
+  if (!enabled_) return 0;
+  out_.flush();
+  if (!out_) throw std::runtime_error(fmt::format("cannot write '{}' (disk full?)", tmp_.string()));
+  return static_cast<std::uint64_t>(out_.tellp());
+}
+
 void TimeSeriesWriter::write(const EnergySample& e, const CollisionCounts& c) {
   if (!enabled_) return;
   out_ << e.time << ',' << e.box_x << ',' << e.box_v << ',' << e.total() << ',' << e.lab.x() << ','
@@ -49,6 +75,7 @@ void TimeSeriesWriter::write(const EnergySample& e, const CollisionCounts& c) {
 void TimeSeriesWriter::close() {
   if (!enabled_ || !out_.is_open()) return;
   out_.close();
+  if (!out_) throw std::runtime_error(fmt::format("cannot write '{}' (disk full?)", tmp_.string()));
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
   if (ec) throw std::runtime_error(fmt::format("cannot rename '{}': {}", tmp_.string(), ec.message()));

@@ -7,10 +7,13 @@
 
 #include <fmt/format.h>
 
+#include "run_state.hpp"
+#include "shaker/checkpoint.hpp"
 #include "shaker/initial_state.hpp"
 #include "shaker/outputs.hpp"
 #include "shaker/render_sinks.hpp"
 #include "shaker/run_plot.hpp"
+#include "shaker/version.hpp"
 
 namespace shaker {
 
@@ -26,18 +29,6 @@ const std::vector<std::string>& cycle_names() {
       "x_fraction", "rot_over_trans", "pair_rate", "wall_rate", "Z_virial", "wall_power", "pair_power"};
   return names;
 }
-
-struct CycleSums {
-  EnergySample sum;
-  int samples = 0;
-  void add(const EnergySample& e) {
-    sum.lab += e.lab;
-    sum.box += e.box;
-    sum.com += e.com;
-    sum.rot += e.rot;
-    ++samples;
-  }
-};
 
 std::vector<double> cycle_values(const CycleSums& c, const CollisionCounts& dcount, double dvirial,
                                  double dwall, double dpair, long n) {
@@ -107,15 +98,22 @@ void prepare_out_dir(const Scene& s) {
   std::filesystem::remove(probe, ec);
 }
 
-}  // namespace
-
-RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
+// A new run (resume null) or the continuation of a checkpoint.
+RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointReader* resume) {
   prepare_out_dir(scene);
   RunResult result;
   result.scene = scene;
   const auto start = Clock::now();
 
-  auto sim = make_simulation(scene.system_config(), make_initial_state(scene));
+  RunState st;
+  std::unique_ptr<Simulation> sim;
+  if (resume) {
+    sim = restore_simulation(scene.system_config(), *resume, "engine");
+    load_run_state(*resume, scene, cycle_names().size(), st, result);
+  } else {
+    sim = make_simulation(scene.system_config(), make_initial_state(scene));
+  }
+  const double wall_before = st.wall_seconds_before;
   const long n = scene.n;
   RunInfo info{scene.name, scene.out_dir, static_cast<int>(n), scene.box_side(), 0.5, scene.amplitude(),
                scene.restitution.q, scene.rough(), scene.x_boundary == "periodic", scene.lateral == "periodic"};
@@ -123,10 +121,10 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
   // Sinks: the H5MD trajectory (when asked), pictures (when asked), and the caller's.
   std::vector<std::unique_ptr<FrameSink>> owned;
   std::vector<FrameSink*> trajectory_sinks, picture_sinks = hooks.extra_sinks;
-  TimeSeriesWriter series(scene);
+  TimeSeriesWriter series = resume ? TimeSeriesWriter(scene, st.series_bytes) : TimeSeriesWriter(scene);
   std::unique_ptr<H5mdWriter> h5;
   if (scene.h5md) {
-    h5 = std::make_unique<H5mdWriter>(scene, info);
+    h5 = resume ? std::make_unique<H5mdWriter>(scene, st.h5_samples, st.h5_frames) : std::make_unique<H5mdWriter>(scene, info);
     trajectory_sinks.push_back(h5.get());
   }
   if (scene.frames_every > 0 && !hooks.skip_render_plugin) {
@@ -137,7 +135,7 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
   for (FrameSink* s : picture_sinks) s->begin(info);
 
   std::vector<Vec3> pos, vel, spin;
-  long frame_index = 0;
+  long& frame_index = st.frame_index;
   auto emit = [&](const std::vector<FrameSink*>& sinks, const EnergySample& e) {
     sim->positions(pos);
     sim->velocities(vel);
@@ -149,23 +147,28 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
 
   const int spc = scene.samples_per_cycle;
   const double W = scene.equilibration_window;
-  enum class Phase { Equilibrating, Averaging, Done } phase = Phase::Equilibrating;
   const bool auto_equilibration = scene.equilibration_cycles < 0;
-  long averaging_start = 0;
-  CollisionCounts counts_at_start;
-  std::vector<std::vector<double>> cycles;  // per-cycle values, all cycles
-  std::vector<CollisionCounts> counts_by_cycle;  // cumulative, at the end of each cycle
-  CycleSums current;
-  CollisionCounts counts_prev = sim->counts();
-  Accumulators sums_prev = sim->accumulators();
-  std::vector<std::vector<double>> profile_sums;
-  double profile_samples = 0;
+  // The schedule's state lives in st, so that a checkpoint can hold it.
+  RunPhase& phase = st.phase;
+  long& averaging_start = st.averaging_start;
+  CollisionCounts& counts_at_start = st.counts_at_start;
+  auto& cycles = st.cycles;
+  auto& counts_by_cycle = st.counts_by_cycle;
+  CycleSums& current = st.current;
+  CollisionCounts& counts_prev = st.counts_prev;
+  Accumulators& sums_prev = st.sums_prev;
+  auto& profile_sums = st.profile_sums;
+  double& profile_samples = st.profile_samples;
   auto last_progress = start;
 
   const EnergySample e0 = sim->energies();
-  series.write(e0, sim->counts());
-  if (h5) h5->observe(e0);
-  if (scene.frames_every > 0) emit(picture_sinks, e0);
+  if (!resume) {
+    counts_prev = sim->counts();
+    sums_prev = sim->accumulators();
+    series.write(e0, sim->counts());
+    if (h5) h5->observe(e0);
+    if (scene.frames_every > 0) emit(picture_sinks, e0);
+  }
 
   auto column = [&](const char* name) {
     const auto& names = cycle_names();
@@ -188,7 +191,7 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
   };
 
   auto begin_averaging = [&](long done, const CollisionCounts& counts_now, const EnergySample& e) {
-    phase = Phase::Averaging;
+    phase = RunPhase::Averaging;
     averaging_start = done;
     counts_at_start = counts_now;
     // Histogram range: 6 standard deviations of the widest axis, plus the wall speed.
@@ -205,11 +208,12 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
     }
     if (scene.profiles) profile_sums.assign(scene.profile_bins, std::vector<double>(4, 0.0));
   };
-  if (!auto_equilibration && scene.equilibration_cycles == 0) begin_averaging(0, sim->counts(), e0);
+  if (!resume && !auto_equilibration && scene.equilibration_cycles == 0) begin_averaging(0, sim->counts(), e0);
 
-  long k = 0;  // samples taken
+  long& k = st.samples;
   // Frame times are multiples of their interval (never accumulated sums, which drift).
-  long frames_done = 1, traj_done = 0;
+  long& frames_done = st.frames_done;
+  long& traj_done = st.trajectory_done;
   auto next_frame = [&]() -> double {
     if (scene.frames_every <= 0) return INFINITY;
     const double t = frames_done * scene.frames_every;
@@ -217,12 +221,34 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
     return scene.frames_until > 0 && t > scene.frames_until + 1e-9 ? INFINITY : t;
   };
   auto next_traj = [&] { return scene.trajectory_every > 0 ? traj_done * scene.trajectory_every : INFINITY; };
+  // A checkpoint: the engine and everything measured, with the output files flushed to match.
+  const auto checkpoint_path = scene.out_dir / "checkpoint.h5";
+  auto checkpoint = [&] {
+    st.series_bytes = series.flush();
+    if (h5) {
+      h5->flush();
+      st.h5_samples = h5->samples();
+      st.h5_frames = h5->frames();
+    }
+    st.wall_seconds_before = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
+    CheckpointWriter out(checkpoint_path);
+    out.put_text("version", version);
+    out.put_text("scene/file", scene.source.string());
+    out.put_text("scene/settings", fmt::format("{}", fmt::join(scene.settings, "\n")));
+    sim->save(out, "engine");
+    save_run_state(out, st, result);
+    out.commit();
+  };
+  const long checkpoint_samples =
+      scene.checkpoint_every > 0 ? std::max(1L, std::lround(scene.checkpoint_every * spc)) : 0;
   try {
-    while (phase != Phase::Done) {
-      if (hooks.stop && hooks.stop->load()) {
+    while (phase != RunPhase::Done) {
+      if ((hooks.stop && hooks.stop->load()) || (hooks.stop_after_samples >= 0 && k >= hooks.stop_after_samples)) {
+        checkpoint();
         result.status = "interrupted";
         break;
       }
+      if (checkpoint_samples > 0 && k > 0 && k % checkpoint_samples == 0) checkpoint();
       const double t_sample = static_cast<double>(k + 1) / spc;
       const double t_next = std::min({t_sample, next_frame(), next_traj()});
       sim->run_until(t_next);
@@ -240,7 +266,7 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
       current.add(e);
       series.write(e, sim->counts());
       if (h5) h5->observe(e);
-      if (phase == Phase::Averaging) {
+      if (phase == RunPhase::Averaging) {
         if (scene.histograms) {
           sim->velocities(vel);
           add_to_histogram(result.velocity_lab, vel, 0.0);
@@ -278,14 +304,14 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
       counts_by_cycle.push_back(counts_now);
       const long done = static_cast<long>(cycles.size());
 
-      if (phase == Phase::Equilibrating) {
+      if (phase == RunPhase::Equilibrating) {
         bool start_averaging = false;
         if (!auto_equilibration) start_averaging = done >= scene.equilibration_cycles;
         else if (done >= 2 * W && done % static_cast<long>(W) == 0) start_averaging = window_steady();
         if (!start_averaging && done >= scene.max_cycles) {
           result.status = "not steady";
           result.steady_note = fmt::format("E* and the x-energy fraction still drift after {} cycles (schedule.max_cycles)", done);
-          phase = Phase::Done;
+          phase = RunPhase::Done;
         }
         if (start_averaging) begin_averaging(done, counts_now, e);
       } else {
@@ -319,18 +345,18 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
             finished = false;
           }
         }
-        if (finished) phase = Phase::Done;
+        if (finished) phase = RunPhase::Done;
       }
 
       const auto now = Clock::now();
       if (hooks.progress && now - last_progress > std::chrono::milliseconds(500)) {
         last_progress = now;
-        const double secs = std::chrono::duration<double>(now - start).count();
+        const double secs = wall_before + std::chrono::duration<double>(now - start).count();
         Progress p;
         p.cycle = static_cast<double>(done);
-        p.phase = phase == Phase::Equilibrating ? "equilibrating" : "averaging";
-        if (phase == Phase::Averaging && scene.averaging_cycles > 0) p.cycles_planned = averaging_start + scene.averaging_cycles;
-        else if (!auto_equilibration && phase == Phase::Equilibrating && scene.averaging_cycles > 0)
+        p.phase = phase == RunPhase::Equilibrating ? "equilibrating" : "averaging";
+        if (phase == RunPhase::Averaging && scene.averaging_cycles > 0) p.cycles_planned = averaging_start + scene.averaging_cycles;
+        else if (!auto_equilibration && phase == RunPhase::Equilibrating && scene.averaging_cycles > 0)
           p.cycles_planned = scene.equilibration_cycles + scene.averaging_cycles;
         p.collisions_per_second = counts_now.collisions() / secs;
         p.energy = e.total();
@@ -349,13 +375,13 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
   for (FrameSink* s : trajectory_sinks) s->end();
   for (FrameSink* s : picture_sinks) s->end();
 
-  result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.wall_seconds = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
   result.counts = sim->counts();
   result.collisions_per_second = result.counts.collisions() / std::max(result.wall_seconds, 1e-9);
   result.cycles_total = static_cast<long>(cycles.size());
-  const bool averaged = phase == Phase::Done && result.status == "ok";
+  const bool averaged = phase == RunPhase::Done && result.status == "ok";
   result.equilibration_cycles = averaged || result.status == "interrupted" ? averaging_start : result.cycles_total;
-  if (averaging_start > 0 || phase != Phase::Equilibrating) {
+  if (averaging_start > 0 || phase != RunPhase::Equilibrating) {
     result.averaging_cycles = result.cycles_total - averaging_start;
     result.counts_averaging = minus(result.counts, counts_at_start);
   }
@@ -401,7 +427,41 @@ RunResult run_scene(const Scene& scene, const RunHooks& hooks) {
   series.close();
   write_run_outputs(result);
   if (scene.frames_every > 0 && !hooks.skip_render_plugin) plot_energy_fractions(result);
+  if (phase == RunPhase::Done) {
+    std::error_code ec;
+    std::filesystem::remove(checkpoint_path, ec);  // finished: nothing left to resume
+  }
   return result;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  for (std::size_t nl; (nl = text.find('\n', from)) != std::string::npos; from = nl + 1) out.push_back(text.substr(from, nl - from));
+  if (from < text.size()) out.push_back(text.substr(from));
+  return out;
+}
+
+}  // namespace
+
+RunResult run_scene(const Scene& scene, const RunHooks& hooks) { return execute(scene, hooks, nullptr); }
+
+RunResult resume_run(const std::filesystem::path& run_dir, const RunHooks& hooks) {
+  const auto file = run_dir / "checkpoint.h5";
+  const CheckpointReader in(file);
+  if (const std::string v = in.get_text("version"); v != version)
+    throw CheckpointError(fmt::format("{}: written by shaker {}; this is shaker {}, which cannot continue it bit for bit",
+                                      file.string(), v, version));
+  Scene scene;
+  try {
+    auto points = parse_scene("", in.get_text("scene/file"), lines(in.get_text("scene/settings")));
+    if (points.size() != 1) throw SceneError(file.string(), "scene/settings", "not a single scene");
+    scene = std::move(points.front().scene);
+  } catch (const SceneError& e) {
+    throw CheckpointError(fmt::format("{}: scene/settings: {}", file.string(), e.what()));
+  }
+  scene.out_dir = run_dir;
+  return execute(scene, hooks, &in);
 }
 
 }  // namespace shaker

@@ -231,6 +231,8 @@ const std::vector<Key>& keys() {
     k.push_back(boolean("output.h5md", &Scene::h5md, "true", "write run.h5 (H5MD): observables and particle frames"));
     k.push_back(real("output.trajectory_every", &Scene::trajectory_every, "0", 0, 1e9, false,
                      "cycles between particle frames in run.h5 (0: the final state only)"));
+    k.push_back(real("output.checkpoint_every", &Scene::checkpoint_every, "0", 0, 1e9, false,
+                     "cycles between checkpoints (checkpoint.h5, for `shaker run --resume`); 0: only when interrupted"));
     k.push_back(boolean("output.profiles", &Scene::profiles, "false", "accumulate box-frame x-profiles of density and energy"));
     k.push_back(integer("output.profile_bins", &Scene::profile_bins, "32", 2, 100000, "bins of the x-profiles"));
     k.push_back(real("render.frames_every", &Scene::frames_every, "0", 0, 1e9, false,
@@ -311,6 +313,14 @@ std::string value_text(const toml::node& node) {
   std::string s = os.str();
   if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
   return s;
+}
+
+// A value as TOML source text (strings quoted), which --set reads back to the same value.
+std::string toml_text(const toml::node& node) {
+  if (auto d = node.value_exact<double>()) return fmt::format("{}", *d);  // shortest round trip
+  std::ostringstream os;
+  node.visit([&](auto&& x) { os << x; });
+  return os.str();
 }
 
 // Checks that the parameters fit together (beyond each key's own range).
@@ -461,6 +471,8 @@ std::vector<SweepPoint> parse_scene(const std::string& text, const std::string& 
       sp.varied.emplace_back(leaves[a].first, value_text(*list->get(idx)));
     }
     sp.scene = build_scene(point_leaves, file);
+    for (const auto& [key, node] : point_leaves)
+      if (key.rfind("sweep.", 0) != 0) sp.scene.settings.push_back(key + "=" + toml_text(*node));
     if (!labels.empty()) sp.label = labels[p];
     else if (axes.empty()) sp.label = sp.scene.name;
     else {

@@ -20,7 +20,7 @@ target_compile_definitions(test_shaker PRIVATE SHAKER_SOURCE_DIR="${PROJECT_SOUR
 target_link_libraries(test_shaker PRIVATE shaker_core Catch2::Catch2 ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(test_shaker PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(test_shaker PRIVATE shaker_shell)  # test_shell.cpp
-set_source_files_properties(test_run.cpp test_rough.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)
+set_source_files_properties(test_run.cpp test_rough.cpp test_checkpoint.cpp PROPERTIES COMPILE_OPTIONS -Wno-deprecated-copy)
 if(TARGET shaker_render)
   # The test binary is not beside the plugin; the picture tests point the loader at it.
   target_compile_definitions(test_shaker PRIVATE SHAKER_RENDER_MODULE_PATH="$<TARGET_FILE:shaker_render>")

@@ -4,7 +4,11 @@
 #include <fstream>
 
 #include "helpers.hpp"
+#include <H5Cpp.h>
+#include <nlohmann/json.hpp>
+
 #include "shaker/checkpoint.hpp"
+#include "shaker/run.hpp"
 
 using namespace shaker;
 
@@ -106,5 +110,122 @@ TEST_CASE("a damaged checkpoint is a clear error", "[checkpoint]") {
   }
   SECTION("a missing file") {
     REQUIRE_THROWS_WITH(CheckpointReader(dir / "nothing.h5"), Catch::Contains("nothing.h5: no checkpoint there"));
+  }
+}
+
+namespace {
+
+std::string file_text(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// summary.json without the two figures that depend on the machine's speed.
+nlohmann::json summary_without_timing(const std::filesystem::path& dir) {
+  auto j = nlohmann::json::parse(file_text(dir / "summary.json"));
+  j.erase("wall_seconds");
+  j.erase("collisions_per_second");
+  return j;
+}
+
+// Every value of an H5MD dataset, read as doubles.
+std::vector<double> h5_values(const std::filesystem::path& file, const std::string& dataset) {
+  H5::H5File f(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet ds = f.openDataSet(dataset);
+  std::vector<double> v(ds.getSpace().getSimpleExtentNpoints());
+  ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+void require_same_run(const std::filesystem::path& a, const std::filesystem::path& b, bool rough) {
+  for (const char* f : {"timeseries.csv", "cycles.csv", "velocity_lab.csv", "velocity_box.csv", "profiles.csv"}) {
+    INFO(f);
+    REQUIRE(file_text(a / f) == file_text(b / f));
+  }
+  if (rough) REQUIRE(file_text(a / "angular_velocity.csv") == file_text(b / "angular_velocity.csv"));
+  REQUIRE(summary_without_timing(a) == summary_without_timing(b));
+  for (const char* d : {"observables/kinetic_energy_lab/value", "observables/box_x/time", "particles/all/position/value",
+                        "particles/all/velocity/value", "particles/all/position/time"}) {
+    INFO(d);
+    REQUIRE(h5_values(a / "run.h5", d) == h5_values(b / "run.h5", d));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("an interrupted run resumed from its checkpoint ends bit for bit as an uninterrupted one", "[checkpoint]") {
+  const auto dir = test::fresh_dir("checkpoint-run");
+  // Interruptions mid-cycle, in the warm-up and while averaging (fixed and automatic schedules),
+  // twice in a row; trajectory frames, histograms, profiles and rough spheres all carried over.
+  struct Variant {
+    std::vector<std::string> sets;
+    std::vector<long> stops;  // samples after which the run is interrupted, in turn
+    bool rough;
+  };
+  const std::vector<Variant> variants = {
+      {{"schedule.equilibration=4", "schedule.averaging_cycles=12"}, {37, 150}, false},
+      {{"schedule.equilibration_window=4", "schedule.collisions_per_sphere=300", "schedule.min_averaging_cycles=10",
+        "system.beta=0.3"}, {61}, true},
+  };
+  for (const auto& v : variants) {
+    auto sets = v.sets;
+    for (const char* s : {"system.N=120", "schedule.samples_per_cycle=10", "output.trajectory_every=2.5", "output.profiles=true",
+                          "output.profile_bins=8"})
+      sets.push_back(s);
+    Scene whole = test::scene_from("", sets);
+    whole.out_dir = dir / "whole";
+    const RunResult reference = run_scene(whole);
+    REQUIRE(reference.status == "ok");
+    REQUIRE_FALSE(std::filesystem::exists(whole.out_dir / "checkpoint.h5"));  // finished: removed
+
+    Scene parts = whole;
+    parts.out_dir = dir / "parts";
+    RunHooks hooks;
+    hooks.stop_after_samples = v.stops.front();
+    REQUIRE(run_scene(parts, hooks).status == "interrupted");
+    for (std::size_t k = 1; k < v.stops.size(); ++k) {
+      hooks.stop_after_samples = v.stops[k];
+      REQUIRE(resume_run(parts.out_dir, hooks).status == "interrupted");
+    }
+    const RunResult resumed = resume_run(parts.out_dir);
+    REQUIRE(resumed.status == "ok");
+    REQUIRE(resumed.cycles_total == reference.cycles_total);
+    require_same_run(whole.out_dir, parts.out_dir, v.rough);
+  }
+}
+
+TEST_CASE("periodic checkpoints do not change a run", "[checkpoint]") {
+  const auto dir = test::fresh_dir("checkpoint-periodic");
+  Scene plain = test::scene_from("", {"system.N=100", "schedule.equilibration=3", "schedule.averaging_cycles=6"});
+  plain.out_dir = dir / "plain";
+  run_scene(plain);
+  Scene with = plain;
+  with.checkpoint_every = 0.5;
+  with.out_dir = dir / "with";
+  RunHooks hooks;
+  hooks.stop_after_samples = 7 * plain.samples_per_cycle + 3;  // after the checkpoint at 7 cycles
+  run_scene(with, hooks);
+  REQUIRE(std::filesystem::exists(with.out_dir / "checkpoint.h5"));
+  resume_run(with.out_dir);
+  REQUIRE(file_text(plain.out_dir / "timeseries.csv") == file_text(with.out_dir / "timeseries.csv"));
+  REQUIRE(summary_without_timing(plain.out_dir) == summary_without_timing(with.out_dir));
+}
+
+TEST_CASE("resuming what cannot be resumed is a clear error", "[checkpoint]") {
+  const auto dir = test::fresh_dir("checkpoint-errors");
+  REQUIRE_THROWS_WITH(resume_run(dir), Catch::Contains("checkpoint.h5: no checkpoint there"));
+  Scene s = test::scene_from("", {"system.N=50", "schedule.equilibration=1", "schedule.averaging_cycles=2"});
+  s.out_dir = dir;
+  RunHooks hooks;
+  hooks.stop_after_samples = 25;
+  run_scene(s, hooks);
+  std::string bytes = file_text(dir / "checkpoint.h5");
+  SECTION("truncated") {
+    std::ofstream(dir / "checkpoint.h5", std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+    REQUIRE_THROWS_WITH(resume_run(dir), Catch::Contains("not a readable HDF5 checkpoint (truncated or corrupted?)"));
+  }
+  SECTION("timeseries.csv cut shorter than the checkpoint") {
+    std::ofstream(dir / "timeseries.csv") << "time\n";
+    REQUIRE_THROWS_WITH(resume_run(dir), Catch::Contains("cannot resume") && Catch::Contains("timeseries.csv"));
   }
 }

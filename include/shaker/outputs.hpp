@@ -19,7 +19,10 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
 class TimeSeriesWriter {
  public:
   explicit TimeSeriesWriter(const Scene& scene);
+  // Resuming: continues the file an earlier run wrote, cut back to its first `bytes` bytes.
+  TimeSeriesWriter(const Scene& scene, std::uint64_t bytes);
   void write(const EnergySample& e, const CollisionCounts& counts);
+  std::uint64_t flush();  // all written so far on disk; returns the file's size
   void close();  // renames into place
  private:
   bool enabled_, rough_;
@@ -31,7 +34,13 @@ class TimeSeriesWriter {
 class H5mdWriter : public FrameSink {
  public:
   H5mdWriter(const Scene& scene, const RunInfo& info);
+  // Resuming: reopens the run.h5 an earlier run wrote, cut back to `samples` observable rows
+  // and `frames` particle frames.
+  H5mdWriter(const Scene& scene, long samples, long frames);
   ~H5mdWriter() override;
+  void flush();  // everything so far on disk, the file consistent
+  long samples() const;
+  long frames() const;
   void begin(const RunInfo& info) override;
   void write(const Frame& frame) override;  // a particle frame
   void observe(const EnergySample& e);      // one sample of the observables

@@ -3,6 +3,7 @@
 // samplers that feed the statistics, and the frame sinks. Writes the run's folder at the end,
 // also when the run fails or is interrupted, so nothing measured is lost.
 #include <atomic>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -27,6 +28,7 @@ struct RunHooks {
   std::vector<FrameSink*> extra_sinks;            // get the picture frames (render.frames_every)
   bool skip_render_plugin = false;                // picture frames only to extra_sinks (tests)
   const std::atomic<bool>* stop = nullptr;        // set (e.g. by SIGINT) to end the run early
+  long stop_after_samples = -1;                   // tests: stop as if interrupted after this many samples
 };
 
 // One histogram per axis (velocity, or angular velocity for rough spheres), normalised to a
@@ -58,6 +60,11 @@ struct RunResult {
   std::vector<std::map<std::string, double>> cycles;  // per-cycle means
 };
 
+// An interrupted run (hooks.stop) writes checkpoint.h5 into its folder, as it does every
+// output.checkpoint_every cycles; a run that finishes removes it.
 RunResult run_scene(const Scene& scene, const RunHooks& hooks = {});
+// Continues the run whose folder holds checkpoint.h5, bit for bit as if never stopped.
+// Throws CheckpointError for a missing, damaged or foreign checkpoint.
+RunResult resume_run(const std::filesystem::path& run_dir, const RunHooks& hooks = {});
 
 }  // namespace shaker

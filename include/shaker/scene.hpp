@@ -23,6 +23,9 @@ class SceneError : public std::runtime_error {
 struct Scene {
   std::string name;
   std::filesystem::path source;   // the TOML file
+  // Every key as set (file, sweep point and --set merged), "key=value" in TOML: with the file's
+  // name, parse_scene("", source, settings) rebuilds this scene (checkpoints keep it).
+  std::vector<std::string> settings;
 
   // [system]
   long n = 500;
@@ -64,6 +67,7 @@ struct Scene {
   int histogram_bins = 81;
   bool h5md = true;
   double trajectory_every = 0;        // cycles; 0: final state only
+  double checkpoint_every = 0;        // cycles; 0: only when interrupted
   bool profiles = false;
   int profile_bins = 32;
 

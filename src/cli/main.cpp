@@ -62,7 +62,8 @@ std::vector<std::string> overrides(const RunOptions& o) {
 }
 
 void add_run_options(CLI::App* cmd, RunOptions& o) {
-  cmd->add_option("scene", o.scene, "scene file (TOML), e.g. scenes/demo.toml")->required();
+  auto* scene = cmd->add_option("scene", o.scene, "scene file (TOML), e.g. scenes/demo.toml");
+  if (cmd->get_name() == "sweep") scene->required();
   cmd->add_option("--set", o.sets, "override a scene key, e.g. --set system.rho=0.6 (repeatable)");
   cmd->add_option("--out", o.out, "output folder (default out/<scene name>)");
   cmd->add_option("--seed", o.seed, "random seed (overrides schedule.seed)");
@@ -75,12 +76,13 @@ int exit_code(const shaker::RunResult& r) {
   return 0;
 }
 
-int run_command(const RunOptions& o) {
-  const shaker::Scene scene = shaker::load_single_scene(o.scene, overrides(o));
+int run_command(const RunOptions& o, const std::string& resume_dir) {
   shaker::RunHooks hooks;
   hooks.progress = progress_line();
   hooks.stop = &stop_requested;
-  const shaker::RunResult r = shaker::run_scene(scene, hooks);
+  const shaker::RunResult r = resume_dir.empty()
+                                  ? shaker::run_scene(shaker::load_single_scene(o.scene, overrides(o)), hooks)
+                                  : shaker::resume_run(resume_dir, hooks);
   if (hooks.progress) std::fprintf(stderr, "\r\033[K");
   std::cout << shaker::run_report(r);
   return exit_code(r);
@@ -157,6 +159,15 @@ int main(int argc, char** argv) {
   RunOptions run_opts;
   auto* run = app.add_subcommand("run", "run one scene to a steady state and write its output folder");
   add_run_options(run, run_opts);
+  // A run continued from its checkpoint takes nothing else: the checkpoint holds the scene.
+  std::string resume_dir;
+  auto* resume = run->add_option("--resume", resume_dir,
+                                 "continue the run in this folder from its checkpoint.h5 (written when a run is "
+                                 "interrupted, and every output.checkpoint_every cycles), bit for bit");
+  for (const char* other : {"scene", "--set", "--out", "--seed", "--check-overlaps"}) resume->excludes(other);
+  run->callback([&] {
+    if (run_opts.scene.empty() && resume_dir.empty()) throw CLI::RequiredError("a scene file or --resume RUN_DIR");
+  });
 
   RunOptions sweep_opts;
   int jobs = 1;
@@ -184,7 +195,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    if (*run) return run_command(run_opts);
+    if (*run) return run_command(run_opts, resume_dir);
     if (*sweep) return sweep_command(sweep_opts, jobs, table);
     if (*render) return shaker::run_render_command();
     if (*figure) return shaker::run_figure_command(stop_requested);

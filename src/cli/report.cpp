@@ -30,6 +30,9 @@ std::string run_report(const RunResult& r) {
                                 s.rho, s.restitution.eps, s.amplitude(), s.box_side(),
                                 BoxMotion(s.law, s.amplitude(), s.phase).wall_speed());
   out += fmt::format("status: {}{}\n", r.status, r.steady_note.empty() ? "" : " — " + r.steady_note);
+  if (r.status == "interrupted")
+    out += fmt::format("checkpoint: {} (continue with `shaker run --resume {}`)\n",
+                       (r.scene.out_dir / "checkpoint.h5").string(), r.scene.out_dir.string());
   out += fmt::format("cycles: {} equilibration + {} averaging", r.equilibration_cycles, r.averaging_cycles);
   if (r.averaging_restarts > 0) out += fmt::format(" (averaging restarted {} times: MSER found a longer warm-up)", r.averaging_restarts);
   if (r.equilibration_time >= 0) out += fmt::format(" (x-energy fraction settled after {:.0f} cycles)", r.equilibration_time);

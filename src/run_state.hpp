@@ -1,0 +1,53 @@
+#pragma once
+// What a run's schedule has measured and decided so far. With the engine's state it is a
+// checkpoint (src/run_checkpoint.cpp): a run restored from both continues bit for bit.
+#include <cstdint>
+#include <vector>
+
+#include "shaker/run.hpp"
+
+namespace shaker {
+
+class CheckpointWriter;
+class CheckpointReader;
+
+enum class RunPhase { Equilibrating, Averaging, Done };
+
+// Sums of the samples of the cycle in progress.
+struct CycleSums {
+  EnergySample sum;
+  int samples = 0;
+  void add(const EnergySample& e) {
+    sum.lab += e.lab;
+    sum.box += e.box;
+    sum.com += e.com;
+    sum.rot += e.rot;
+    ++samples;
+  }
+};
+
+struct RunState {
+  long samples = 0;                              // samples taken
+  RunPhase phase = RunPhase::Equilibrating;
+  long averaging_start = 0;                      // first averaged cycle
+  CollisionCounts counts_at_start;               // at averaging_start
+  std::vector<std::vector<double>> cycles;       // per-cycle values (cycle_names()), all cycles
+  std::vector<CollisionCounts> counts_by_cycle;  // cumulative, at the end of each cycle
+  CycleSums current;
+  CollisionCounts counts_prev;                   // at the end of the last whole cycle
+  Accumulators sums_prev;
+  std::vector<std::vector<double>> profile_sums;  // [bin][count, Exx, Eyy, Ezz]
+  double profile_samples = 0;
+  long frames_done = 1, trajectory_done = 0, frame_index = 0;
+  double wall_seconds_before = 0;                // earlier parts of a resumed run
+  std::uint64_t series_bytes = 0;                // timeseries.csv, as far as it is valid
+  long h5_samples = 0, h5_frames = 0;            // run.h5 rows, as far as they are valid
+};
+
+// The run's part of a checkpoint: the state and the histograms in `result`.
+void save_run_state(CheckpointWriter& out, const RunState& state, const RunResult& result);
+// Throws CheckpointError when the saved state does not fit the scene.
+void load_run_state(const CheckpointReader& in, const Scene& scene, std::size_t values_per_cycle,
+                    RunState& state, RunResult& result);
+
+}  // namespace shaker
