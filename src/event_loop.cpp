@@ -72,18 +72,38 @@ void EventLoop<Rule>::build_grid() {
   }
   const std::size_t cells = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
   head_.assign(cells, -1);
-  interior_offsets_.clear();
-  for (auto& faces : face_offsets_)
-    for (auto& face : faces) face.clear();
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int offset = (dx * nc_[1] + dy) * nc_[2] + dz;
-        interior_offsets_.push_back(offset);
-        const int d[3] = {dx, dy, dz};
-        for (int dim = 0; dim < 3; ++dim)
-          if (d[dim] != 0) face_offsets_[dim][d[dim] > 0].push_back(offset);
-      }
+  // Per axis, a class: bit 0 on the low face, bit 1 on the high face.
+  auto axis_class = [&](int d, int c) { return (c == 0 ? 1 : 0) | (c == nc_[d] - 1 ? 2 : 0); };
+  cell_class_.resize(cells);
+  for (int cx = 0; cx < nc_[0]; ++cx)
+    for (int cy = 0; cy < nc_[1]; ++cy)
+      for (int cz = 0; cz < nc_[2]; ++cz)
+        cell_class_[cell_index({cx, cy, cz})] =
+            static_cast<std::uint8_t>(16 * axis_class(0, cx) + 4 * axis_class(1, cy) + axis_class(2, cz));
+  const int stride[3] = {nc_[1] * nc_[2], nc_[2], 1};
+  for (int cls = 0; cls < 64; ++cls) {
+    const int ac[3] = {cls >> 4, (cls >> 2) & 3, cls & 3};
+    for (auto& set : stencils_[cls]) set.clear();
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int step[3] = {dx, dy, dz};
+          Reach r{0, {0, 0, 0}};
+          bool beyond_wall = false;
+          for (int d = 0; d < 3; ++d) {
+            r.offset += step[d] * stride[d];
+            const bool wraps = (step[d] < 0 && (ac[d] & 1)) || (step[d] > 0 && (ac[d] & 2));
+            if (!wraps) continue;
+            if (!periodic_[d]) beyond_wall = true;
+            r.offset -= step[d] * nc_[d] * stride[d];  // to the other end of the axis
+            r.shift[d] = step[d] * L_;
+          }
+          if (beyond_wall) continue;
+          stencils_[cls][0].push_back(r);
+          for (int d = 0; d < 3; ++d)
+            if (step[d] != 0) stencils_[cls][reach_set(false, d, step[d])].push_back(r);
+        }
+  }
 }
 
 template <class Rule>
@@ -114,53 +134,12 @@ void EventLoop<Rule>::unlink(std::uint32_t i) {
   if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
 }
 
-// The cells at offsets lo[d]..hi[d] (within -1..1) around `cell`, with the periodic image
-// offset of each as seen from `cell`; cells beyond a wall are left out.
-template <class Rule>
-int EventLoop<Rule>::stencil(int cell, const int lo[3], const int hi[3], Neighbours& out) const {
-  const auto c = cell_coords(cell);
-  int n = 0;
-  for (int dx = lo[0]; dx <= hi[0]; ++dx) {
-    int cx = c[0] + dx;
-    double sx = 0;
-    if (cx < 0 || cx >= nc_[0]) {
-      if (!periodic_[0]) continue;
-      sx = cx < 0 ? -L_ : L_;
-      cx = cx < 0 ? nc_[0] - 1 : 0;
-    }
-    for (int dy = lo[1]; dy <= hi[1]; ++dy) {
-      int cy = c[1] + dy;
-      double sy = 0;
-      if (cy < 0 || cy >= nc_[1]) {
-        if (!periodic_[1]) continue;
-        sy = cy < 0 ? -L_ : L_;
-        cy = cy < 0 ? nc_[1] - 1 : 0;
-      }
-      for (int dz = lo[2]; dz <= hi[2]; ++dz) {
-        int cz = c[2] + dz;
-        double sz = 0;
-        if (cz < 0 || cz >= nc_[2]) {
-          if (!periodic_[2]) continue;
-          sz = cz < 0 ? -L_ : L_;
-          cz = cz < 0 ? nc_[2] - 1 : 0;
-        }
-        out.cell[n] = (cx * nc_[1] + cy) * nc_[2] + cz;
-        out.shift[n++] = Vec3(sx, sy, sz);
-      }
-    }
-  }
-  return n;
-}
-
 // Calls f(j, shift) for every sphere j in the 27 cells around `cell`.
 template <class Rule>
 template <class F>
 void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
-  Neighbours nb;
-  const int all_lo[3] = {-1, -1, -1}, all_hi[3] = {1, 1, 1};
-  const int n = stencil(cell, all_lo, all_hi, nb);
-  for (int k = 0; k < n; ++k)
-    for (int j = head_[nb.cell[k]]; j >= 0; j = next_[j]) f(j, nb.shift[k]);
+  for (const Reach& k : reach(cell, 0))
+    for (int j = head_[cell + k.offset]; j >= 0; j = next_[j]) f(j, Vec3(k.shift[0], k.shift[1], k.shift[2]));
 }
 
 // The next wall contact or cell crossing: per axis, the exit from the cell's interval (whose
@@ -193,39 +172,32 @@ void EventLoop<Rule>::predict_boundary(std::uint32_t i) {
 // the hot loop, on locals, written out in components (Eigen's expression templates cost ~3x
 // here). i's position is imaged instead of each partner's.
 template <class Rule>
+__attribute__((target_clones("default", "arch=x86-64-v3")))
 void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, int side) {
   const Sphere& s = spheres_[i];
   PairEvent& best = pairs_[i];
-  const std::int32_t self = static_cast<std::int32_t>(i);
   const double now = now_;
   const double vix = s.v.x(), viy = s.v.y(), viz = s.v.z();
   const double speed = std::abs(vix) + std::abs(viy) + std::abs(viz);  // scale for touching pairs
   double dt_best = best.time - now;
   std::int32_t partner = -1;
-  auto scan = [&](int cell, double rx, double ry, double rz) {
-    for (std::int32_t j = head_[cell]; j >= 0; j = next_[j]) {
+  // i itself needs no test: it is at its own time, so d = 0 and it does not approach.
+  for (const Reach& k : reach(s.cell, reach_set(whole_stencil, dim, side))) {
+    std::int32_t j = head_[s.cell + k.offset];
+    if (j < 0) continue;  // most cells are empty at moderate densities
+    const double rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
+    do {
       const Sphere& b = spheres_[j];
       const double vx = vix - b.v.x(), vy = viy - b.v.y(), vz = viz - b.v.z();
       const double lag = now - b.t;
       const double dx = rx - (b.r.x() + b.v.x() * lag), dy = ry - (b.r.y() + b.v.y() * lag),
                    dz = rz - (b.r.z() + b.v.z() * lag);
-      const double dt = j == self ? kInf : pair_contact_delay(dx, dy, dz, vx, vy, vz, speed);
+      const double dt = pair_contact_delay(dx, dy, dz, vx, vy, vz, speed);
       if (dt < dt_best) {
         dt_best = dt;
         partner = j;
       }
-    }
-  };
-  if (interior(cell_coords(s.cell))) {
-    const auto& offsets = whole_stencil ? interior_offsets_ : face_offsets_[dim][side > 0];
-    for (int offset : offsets) scan(s.cell + offset, s.r.x(), s.r.y(), s.r.z());
-  } else {
-    int lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
-    if (!whole_stencil) lo[dim] = hi[dim] = side;  // the face just entered
-    Neighbours nb;
-    const int cells = stencil(s.cell, lo, hi, nb);
-    for (int k = 0; k < cells; ++k)
-      scan(nb.cell[k], s.r.x() - nb.shift[k].x(), s.r.y() - nb.shift[k].y(), s.r.z() - nb.shift[k].z());
+    } while ((j = next_[j]) >= 0);
   }
   if (partner >= 0) best = {now + dt_best, partner, spheres_[partner].count};
 }

@@ -80,24 +80,25 @@ class EventLoop final : public Simulation {
   };
 
   // Geometry and cells.
-  void build_grid();   // cell counts, sides and stencil offsets
+  void build_grid();   // cell counts, sides and stencil tables
   void build_cells();  // the grid, and every sphere linked into its cell
   std::array<int, 3> cell_coords(int cell) const {
     return {cell / (nc_[1] * nc_[2]), (cell / nc_[2]) % nc_[1], cell % nc_[2]};
-  }
-  // Not on the grid's surface: its 27 neighbours need no wrap, no clipping and no images.
-  bool interior(const std::array<int, 3>& c) const {
-    return c[0] > 0 && c[0] < nc_[0] - 1 && c[1] > 0 && c[1] < nc_[1] - 1 && c[2] > 0 && c[2] < nc_[2] - 1;
   }
   int cell_index(const std::array<int, 3>& c) const { return (c[0] * nc_[1] + c[1]) * nc_[2] + c[2]; }
   int cell_of(const Vec3& box_position) const;
   void link(std::uint32_t i, int cell);
   void unlink(std::uint32_t i);
-  struct Neighbours {
-    int cell[27];
-    Vec3 shift[27];
+  // Stencils: a cell's neighbours depend only on where it sits on each axis (inside, on the
+  // low or the high face, or both), so each of those 64 classes has one table of (linear
+  // offset, periodic image shift) for all 27 neighbours and one per face (the 9 cells a
+  // crossing brings into reach); cells beyond a wall are left out.
+  struct Reach {
+    int offset;
+    double shift[3];  // of the neighbour's image, as seen from the cell
   };
-  int stencil(int cell, const int lo[3], const int hi[3], Neighbours& out) const;
+  static int reach_set(bool whole, int dim, int side) { return whole ? 0 : 1 + 2 * dim + (side > 0); }
+  const std::vector<Reach>& reach(int cell, int set) const { return stencils_[cell_class_[cell]][set]; }
   template <class F> void for_each_neighbour(int cell, F&& f) const;
 
   // Events.
@@ -140,8 +141,8 @@ class EventLoop final : public Simulation {
   int nc_[3];
   double cell_side_[3];
   std::vector<std::int32_t> head_, next_, prev_;
-  std::vector<int> interior_offsets_;  // linear index offsets of the 27 cells around an interior one
-  std::vector<int> face_offsets_[3][2];  // the 9 of them on the face (dim, side -/+)
+  std::vector<std::uint8_t> cell_class_;           // cell -> its stencil class
+  std::vector<Reach> stencils_[64][7];             // class -> reach_set -> cells in reach
   double now_ = 0;
   long origin_ = 0;  // whole cycles removed from every time by rebase()
   CollisionCounts counts_;
