@@ -29,3 +29,29 @@ mkdir -p "$corpus"
 cp "$here"/scenes/*.toml "$here"/tests/data/*.toml "$here"/tests/data/fuzz/*.toml "$corpus"/
 "$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
   -artifact_prefix="$here/build-asan/" "$corpus" 2>&1 | tail -n 12
+
+echo "== checkpoint reader under libFuzzer for ${seconds} s"
+# The reader, the scene it holds and the engine's and schedule's validation, as --resume runs
+# them. HDF5 checksums its metadata and (Fletcher-32) every chunk, so most mutations are
+# refused at the door; those that pass must meet the validation.
+fuzz="$here/build-asan/checkpoint_fuzzer"
+clang++-14 -std=c++20 -O1 -g -DNDEBUG -fsanitize=fuzzer,address,undefined -fno-sanitize=unreachable \
+  -I"$here/include" -I"$here/src" -I/usr/include/eigen3 -I/usr/include/hdf5/serial \
+  "$here/fuzz/checkpoint_fuzzer.cpp" "$here/src/checkpoint.cpp" "$here/src/run_checkpoint.cpp" \
+  "$here/src/event_loop.cpp" "$here/src/event_loop_checkpoint.cpp" "$here/src/scene.cpp" "$here/src/box_motion.cpp" \
+  -L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5 -ltomlplusplus -lfmt -o "$fuzz"
+corpus="$here/build-asan/checkpoint-corpus"
+mkdir -p "$corpus"
+# Seeds: small checkpoints of a smooth and a rough run, written by the Release build.
+for extra in "" "--set system.beta=0.2 --set system.tc=1e-4 --set system.wall_rule=\"paper\""; do
+  seed="$here/build-asan/checkpoint-seed"
+  rm -rf "$seed"
+  # shellcheck disable=SC2086
+  "$here/build/shaker" run "$here/scenes/demo.toml" --set system.N=8 --set system.rho=0.1 --set render.frames_every=0 \
+    --set output.h5md=false --set output.timeseries=false --set output.histogram_bins=5 $extra \
+    --out "$seed" --stop-after 2 >/dev/null || [ $? -eq 130 ]  # 130: interrupted, as asked
+  cp "$seed/checkpoint.h5" "$corpus/seed-$(printf '%s' "$extra" | md5sum | cut -c1-8).h5"
+done
+cp "$here"/tests/data/fuzz/*.h5 "$corpus"/ 2>/dev/null || true
+LSAN_OPTIONS=suppressions="$here/fuzz/lsan-hdf5.supp" ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 "$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -print_final_stats=1 -artifact_prefix="$here/build-asan/checkpoint-" "$corpus" 2>&1 | tail -n 12

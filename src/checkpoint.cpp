@@ -8,6 +8,11 @@
 
 namespace shaker {
 
+std::mutex& hdf5_lock() {
+  static std::mutex m;
+  return m;
+}
+
 namespace {
 
 template <class T> hid_t native();

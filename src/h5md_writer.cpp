@@ -12,11 +12,6 @@
 
 namespace shaker {
 
-std::mutex& hdf5_lock() {
-  static std::mutex m;
-  return m;
-}
-
 namespace {
 
 // A time-dependent H5MD element: step, time and value datasets, each extended by one row.

@@ -233,17 +233,18 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
     st.wall_seconds_before = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
     CheckpointWriter out(checkpoint_path);
     out.put_text("version", version);
-    out.put_text("scene/file", scene.source.string());
-    out.put_text("scene/settings", fmt::format("{}", fmt::join(scene.settings, "\n")));
+    save_scene(out, scene);
     sim->save(out, "engine");
     save_run_state(out, st, result);
     out.commit();
   };
+  const long stop_after_samples =
+      hooks.stop_after_cycles >= 0 ? std::lround(hooks.stop_after_cycles * spc) : hooks.stop_after_samples;
   const long checkpoint_samples =
       scene.checkpoint_every > 0 ? std::max(1L, std::lround(scene.checkpoint_every * spc)) : 0;
   try {
     while (phase != RunPhase::Done) {
-      if ((hooks.stop && hooks.stop->load()) || (hooks.stop_after_samples >= 0 && k >= hooks.stop_after_samples)) {
+      if ((hooks.stop && hooks.stop->load()) || (stop_after_samples >= 0 && k >= stop_after_samples)) {
         checkpoint();
         result.status = "interrupted";
         break;
@@ -434,14 +435,6 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
   return result;
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t from = 0;
-  for (std::size_t nl; (nl = text.find('\n', from)) != std::string::npos; from = nl + 1) out.push_back(text.substr(from, nl - from));
-  if (from < text.size()) out.push_back(text.substr(from));
-  return out;
-}
-
 }  // namespace
 
 RunResult run_scene(const Scene& scene, const RunHooks& hooks) { return execute(scene, hooks, nullptr); }
@@ -452,14 +445,7 @@ RunResult resume_run(const std::filesystem::path& run_dir, const RunHooks& hooks
   if (const std::string v = in.get_text("version"); v != version)
     throw CheckpointError(fmt::format("{}: written by shaker {}; this is shaker {}, which cannot continue it bit for bit",
                                       file.string(), v, version));
-  Scene scene;
-  try {
-    auto points = parse_scene("", in.get_text("scene/file"), lines(in.get_text("scene/settings")));
-    if (points.size() != 1) throw SceneError(file.string(), "scene/settings", "not a single scene");
-    scene = std::move(points.front().scene);
-  } catch (const SceneError& e) {
-    throw CheckpointError(fmt::format("{}: scene/settings: {}", file.string(), e.what()));
-  }
+  Scene scene = scene_of_checkpoint(in, file.string());
   scene.out_dir = run_dir;
   return execute(scene, hooks, &in);
 }

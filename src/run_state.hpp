@@ -44,6 +44,11 @@ struct RunState {
   long h5_samples = 0, h5_frames = 0;            // run.h5 rows, as far as they are valid
 };
 
+// The scene, as its file name and every key's value (Scene::settings).
+void save_scene(CheckpointWriter& out, const Scene& scene);
+// Throws CheckpointError (naming `label`) when the saved scene is not a valid single scene.
+Scene scene_of_checkpoint(const CheckpointReader& in, const std::string& label);
+
 // The run's part of a checkpoint: the state and the histograms in `result`.
 void save_run_state(CheckpointWriter& out, const RunState& state, const RunResult& result);
 // Throws CheckpointError when the saved state does not fit the scene.

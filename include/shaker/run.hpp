@@ -28,7 +28,8 @@ struct RunHooks {
   std::vector<FrameSink*> extra_sinks;            // get the picture frames (render.frames_every)
   bool skip_render_plugin = false;                // picture frames only to extra_sinks (tests)
   const std::atomic<bool>* stop = nullptr;        // set (e.g. by SIGINT) to end the run early
-  long stop_after_samples = -1;                   // tests: stop as if interrupted after this many samples
+  long stop_after_samples = -1;                   // stop as if interrupted after this many samples in all,
+  double stop_after_cycles = -1;                  // or cycles (-1: never)
 };
 
 // One histogram per axis (velocity, or angular velocity for rough spheres), normalised to a

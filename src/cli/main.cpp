@@ -76,10 +76,11 @@ int exit_code(const shaker::RunResult& r) {
   return 0;
 }
 
-int run_command(const RunOptions& o, const std::string& resume_dir) {
+int run_command(const RunOptions& o, const std::string& resume_dir, double stop_after) {
   shaker::RunHooks hooks;
   hooks.progress = progress_line();
   hooks.stop = &stop_requested;
+  hooks.stop_after_cycles = stop_after;
   const shaker::RunResult r = resume_dir.empty()
                                   ? shaker::run_scene(shaker::load_single_scene(o.scene, overrides(o)), hooks)
                                   : shaker::resume_run(resume_dir, hooks);
@@ -165,6 +166,11 @@ int main(int argc, char** argv) {
                                  "continue the run in this folder from its checkpoint.h5 (written when a run is "
                                  "interrupted, and every output.checkpoint_every cycles), bit for bit");
   for (const char* other : {"scene", "--set", "--out", "--seed", "--check-overlaps"}) resume->excludes(other);
+  double stop_after = -1;
+  run->add_option("--stop-after", stop_after,
+                  "stop as if interrupted once this many cycles have run in all (a checkpoint is written; "
+                  "continue with --resume): runs in pieces under a batch system's time limit")
+      ->check(CLI::PositiveNumber);
   run->callback([&] {
     if (run_opts.scene.empty() && resume_dir.empty()) throw CLI::RequiredError("a scene file or --resume RUN_DIR");
   });
@@ -195,7 +201,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    if (*run) return run_command(run_opts, resume_dir);
+    if (*run) return run_command(run_opts, resume_dir, stop_after);
     if (*sweep) return sweep_command(sweep_opts, jobs, table);
     if (*render) return shaker::run_render_command();
     if (*figure) return shaker::run_figure_command(stop_requested);
