@@ -122,8 +122,8 @@ CheckpointReader::CheckpointReader(const std::filesystem::path& path) : impl_(st
   impl_->label = path.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw CheckpointError(fmt::format("{}: no checkpoint there (was the run started with checkpoints, "
-                                      "and is this its output folder?)", path.string()));
+    throw CheckpointError(fmt::format("{}: no checkpoint there (a run leaves one when it is interrupted "
+                                      "or with output.checkpoint_every, and removes it when it finishes)", path.string()));
   std::lock_guard lock(hdf5_lock());
   quiet();
   impl_->file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);

@@ -30,6 +30,7 @@ catch_discover_tests(test_shaker TEST_PREFIX "shaker: ")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/theory/CMakeLists.txt)
   add_subdirectory(theory)
 endif()
+add_subdirectory(stress)
 
 # The command line end to end: exit codes and messages, never a crash.
 function(expect_shaker name code stdout_regex stderr_regex)
@@ -96,3 +97,11 @@ set_tests_properties("cli: shell_under_tmux" "cli: view_under_xvfb" PROPERTIES S
 # Inputs the scene fuzzer found (scripts/sanitize-and-fuzz.sh): a clean error, never a crash.
 expect_shaker(fuzz_bad_table_key 1 "" "bad_table_key\\.toml: line 24: .*parsing key" run ${data}/fuzz/bad_table_key.toml)
 expect_shaker(fuzz_bad_unicode_value 1 "" "bad_unicode_value\\.toml: line 6: .*parsing value" run ${data}/fuzz/bad_unicode_value.toml)
+
+# Checkpoints from the command line: SIGINT and SIGTERM mid-run, then --resume, bit for bit.
+add_test(NAME "cli: signal_then_resume"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/signal_resume.sh $<TARGET_FILE:shaker>
+                 ${PROJECT_SOURCE_DIR}/scenes/demo.toml ${CMAKE_CURRENT_BINARY_DIR}/signal-test)
+expect_shaker(resume_missing 1 "" "/nonexistent/run/checkpoint\\.h5: no checkpoint there" run --resume /nonexistent/run)
+expect_shaker(resume_with_scene 108 "" "scene excludes --resume" run ${data}/tiny_sweep.toml --resume /tmp)
+expect_shaker(run_needs_scene 106 "" "a scene file or --resume RUN_DIR" run)
