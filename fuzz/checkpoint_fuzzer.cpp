@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     auto sim = restore_simulation(scene.system_config(), in, "engine");
     RunState state;
     RunResult result;
-    load_run_state(in, scene, 25, state, result);  // 25 values per cycle (cycle_names() in run.cpp)
+    load_run_state(in, scene, 25, state, result);  // cycle_value_names().size(), in run.cpp (not linked here)
     sim->energies();
   } catch (const CheckpointError&) {
   } catch (const std::invalid_argument&) {  // a scene the engine refuses (e.g. a moving periodic box)

@@ -17,18 +17,20 @@
 
 namespace shaker {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-// Names of the per-cycle quantities, in the order CycleMeans::values() gives them.
-const std::vector<std::string>& cycle_names() {
+// In the order cycle_values() gives them.
+const std::vector<std::string>& cycle_value_names() {
   static const std::vector<std::string> names = {
       "E", "E_trans", "E_xx", "E_yy", "E_zz", "E_box_xx", "E_box_yy", "E_box_zz", "E_com_xx",
       "E_com_yy", "E_com_zz", "E_rx", "E_ry", "E_rz", "E_rot", "T", "Gamma", "Gamma_rot",
       "x_fraction", "rot_over_trans", "pair_rate", "wall_rate", "Z_virial", "wall_power", "pair_power"};
   return names;
 }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const std::vector<std::string>& cycle_names() { return cycle_value_names(); }
 
 std::vector<double> cycle_values(const CycleSums& c, const CollisionCounts& dcount, double dvirial,
                                  double dwall, double dpair, long n) {
@@ -304,6 +306,8 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
       sums_prev = sums_now;
       counts_by_cycle.push_back(counts_now);
       const long done = static_cast<long>(cycles.size());
+      if (hooks.cycle_done)
+        hooks.cycle_done(cycles.back(), wall_before + std::chrono::duration<double>(Clock::now() - start).count());
 
       if (phase == RunPhase::Equilibrating) {
         bool start_averaging = false;

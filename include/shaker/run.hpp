@@ -25,6 +25,9 @@ struct Progress {
 
 struct RunHooks {
   std::function<void(const Progress&)> progress;  // called about twice a second
+  // Called at the end of every cycle with its per-cycle means (in the order of cycle_value_names())
+  // and the run's wall time so far: for measuring error against time (bench/accuracy).
+  std::function<void(const std::vector<double>& cycle, double wall_seconds)> cycle_done;
   std::vector<FrameSink*> extra_sinks;            // get the picture frames (render.frames_every)
   bool skip_render_plugin = false;                // picture frames only to extra_sinks (tests)
   const std::atomic<bool>* stop = nullptr;        // set (e.g. by SIGINT) to end the run early
@@ -64,6 +67,8 @@ struct RunResult {
 // An interrupted run (hooks.stop) writes checkpoint.h5 into its folder, as it does every
 // output.checkpoint_every cycles; a run that finishes removes it.
 RunResult run_scene(const Scene& scene, const RunHooks& hooks = {});
+// Names of the per-cycle means (E, Gamma, ...), as in cycles.csv.
+const std::vector<std::string>& cycle_value_names();
 // Continues the run whose folder holds checkpoint.h5, bit for bit as if never stopped.
 // Throws CheckpointError for a missing, damaged or foreign checkpoint.
 RunResult resume_run(const std::filesystem::path& run_dir, const RunHooks& hooks = {});
