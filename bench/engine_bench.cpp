@@ -1,7 +1,10 @@
 // Collisions per second of the event loop: periodic elastic fluids across N and density, and
 // the shaker runs of Table 1. Prints a Markdown table; see bench/README.md.
-//   bench_engine [--quick] [N rho ...]
+//   bench_engine [--quick] [--per K] [N rho ...]   (K: timed collisions per sphere, default 100)
+// Besides wall time it reports the thread's CPU time, which other jobs on a loaded machine
+// disturb less (they still share the caches).
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +20,12 @@ using namespace shaker;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 struct Case {
   std::string label, toml;
@@ -40,14 +49,15 @@ void measure(const Case& c, double collisions_per_sphere) {
   const auto stop = target(collisions_per_sphere);
   const auto c0 = sim->counts();
   const auto t0 = Clock::now();
+  const double cpu0 = cpu_seconds();
   while (sim->counts().collisions() < stop) sim->run_until(sim->time() + dt);
   const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double cpu = cpu_seconds() - cpu0;
   const auto c1 = sim->counts();
   const double colls = static_cast<double>(c1.collisions() - c0.collisions());
   const double events = static_cast<double>(c1.events() - c0.events());
-  std::printf("| %s | %.0f | %.3g | %.3f | %.1f | %.2f |\n", c.label.c_str(), n, colls, secs, colls / secs / 1e6,
-              1e9 * secs / colls);
-  std::printf("|   (events per collision %.2f: cell crossings %.2f, stale %.2f) |||||\n", events / colls,
+  std::printf("| %s | %.0f | %.3g | %.3f | %.2f | %.0f | %.2f | %.0f | %.2f (%.2f, %.2f) |\n", c.label.c_str(), n, colls,
+              secs, colls / secs / 1e6, 1e9 * secs / colls, colls / cpu / 1e6, 1e9 * cpu / colls, events / colls,
               (c1.cell_crossings - c0.cell_crossings) / colls, (c1.stale - c0.stale) / colls);
   std::fflush(stdout);
 }
@@ -74,8 +84,14 @@ const char* kShaker = R"(
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   const bool quick = !args.empty() && args[0] == "--quick";
+  if (quick) args.erase(args.begin());
+  double per_sphere = quick ? 20 : 100;
+  if (args.size() >= 2 && args[0] == "--per") {
+    per_sphere = std::atof(args[1].c_str());
+    args.erase(args.begin(), args.begin() + 2);
+  }
   std::vector<Case> cases;
-  if (!args.empty() && !quick) {
+  if (!args.empty()) {
     for (std::size_t k = 0; k + 1 < args.size(); k += 2)
       cases.push_back({fmt::format("periodic rho={}", args[k + 1]), kPeriodic, {"system.N=" + args[k], "system.rho=" + args[k + 1]}});
   } else {
@@ -88,6 +104,7 @@ int main(int argc, char** argv) {
     cases.push_back({"Table 1 run 26 (rho=0.4, lambda=0.01)", kShaker, {"system.N=500", "system.rho=0.4", "shaker.lambda=0.01"}});
     cases.push_back({"Table 1 run 12 (rho=0.01)", kShaker, {"system.N=500", "system.rho=0.01"}});
   }
-  std::printf("| system | N | collisions | seconds | M collisions/s | ns/collision |\n|---|---|---|---|---|---|\n");
-  for (const auto& c : cases) measure(c, quick ? 20 : 100);
+  std::printf("| system | N | collisions | wall s | M coll/s (wall) | ns/coll (wall) | M coll/s (CPU) | ns/coll (CPU) |"
+              " events/coll (crossings, stale) |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& c : cases) measure(c, per_sphere);
 }

@@ -452,6 +452,7 @@ void EventLoop<Rule>::rebase() {
   stall_time_ -= shift;
   origin_ += static_cast<long>(shift);
   for (double& t : last_pair_time_) t -= shift;
+  queue_.reset(spheres_.size());  // the calendar's year starts afresh at the new times
   resynchronise();
 }
 

@@ -1,7 +1,17 @@
 #pragma once
-// One pending event per sphere, ordered by time in an indexed 4-ary min-heap. Each heap entry
-// carries its time, so sifting reads one contiguous array; a sphere's slot is updated in place
-// when its event is re-predicted, so no stale copies accumulate.
+// One pending event per sphere, in a calendar queue (after Paul, J. Comput. Phys. 221, 2007):
+// a "year" of B buckets of width w starting at t0; an event goes to the bucket its time falls
+// in, or to the overflow list beyond the year. Only the current bucket is kept ordered, in a
+// small indexed binary heap, so an update costs O(1) list work plus a heap of a few entries.
+// When the year runs out, the next one starts at the earliest remaining event, with w chosen
+// from the remaining events (4 median delays over B), so a year holds most of them.
+//
+// The order of events is exactly that of (time, id): bucket indices are a monotonic function
+// of time, so every event in the heap precedes every event in a later bucket, and ties (equal
+// times, so the same bucket) go to the lower id. The layout (year, buckets) changes only how
+// fast the next event is found, never which one it is.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -10,66 +20,161 @@ namespace shaker {
 
 class EventQueue {
  public:
+  // n ids, every one with no event (infinite time).
   void reset(std::size_t n) {
-    heap_.resize(n);
-    slot_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      heap_[i] = {std::numeric_limits<double>::infinity(), static_cast<std::uint32_t>(i)};
-      slot_[i] = static_cast<std::uint32_t>(i);
-    }
+    std::size_t b = 16;
+    while (b < n) b *= 2;
+    buckets_ = b;
+    time_.assign(n, kInf);
+    where_.assign(n, kOverflow);
+    next_.resize(n);
+    prev_.resize(n);
+    head_.assign(buckets_ + 1, kNone);
+    heap_.clear();
+    heap_slot_.assign(n, kNone);
+    cur_ = 0;
+    year_ = false;  // w unknown: everything waits in the overflow list until the first top
+    for (std::uint32_t i = 0; i < n; ++i) push_list(i, kOverflow);
   }
-  std::uint32_t top() const { return heap_[0].id; }
-  double top_time() const { return heap_[0].time; }
-  double time(std::uint32_t i) const { return heap_[slot_[i]].time; }
-  // Checkpoints: the heap as it stands (times and ids in heap order), and back; import
-  // refuses anything that is not a heap over every id exactly once.
+  std::uint32_t top() { return settle() ? heap_[0].id : 0; }
+  double top_time() { return settle() ? heap_[0].time : kInf; }
+  double time(std::uint32_t i) const { return time_[i]; }
+  // Checkpoints: every id's event time, in id order; import refuses anything else.
   void export_to(std::vector<double>& times, std::vector<std::uint32_t>& ids) const {
-    times.clear();
-    ids.clear();
-    for (const Entry& e : heap_) {
-      times.push_back(e.time);
-      ids.push_back(e.id);
-    }
+    times = time_;
+    ids.resize(time_.size());
+    for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = i;
   }
   bool import_from(const std::vector<double>& times, const std::vector<std::uint32_t>& ids) {
     const std::size_t n = ids.size();
     if (times.size() != n) return false;
-    std::vector<std::uint32_t> slot(n, static_cast<std::uint32_t>(n));
-    std::vector<Entry> heap(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      if (ids[k] >= n || slot[ids[k]] != n || times[k] != times[k]) return false;  // out of range, twice, NaN
-      slot[ids[k]] = static_cast<std::uint32_t>(k);
-      heap[k] = {times[k], ids[k]};
-      if (k > 0 && less(heap[k], heap[(k - 1) / kArity])) return false;
-    }
-    heap_.swap(heap);
-    slot_.swap(slot);
+    for (std::size_t k = 0; k < n; ++k)
+      if (ids[k] != k || times[k] != times[k]) return false;  // not in id order, or NaN
+    reset(n);
+    for (std::uint32_t i = 0; i < n; ++i) update(i, times[i]);
     return true;
   }
   void update(std::uint32_t i, double t) {
-    const std::size_t k = slot_[i];
-    const double old = heap_[k].time;
-    heap_[k].time = t;
-    if (t < old) sift_up(k);
-    else sift_down(k);
+    const std::uint32_t to = bucket_of(t);
+    if (where_[i] == kHeap && to <= cur_) {  // stays in the current bucket: re-sift in place
+      const std::uint32_t k = heap_slot_[i];
+      const double old = time_[i];
+      time_[i] = heap_[k].time = t;
+      if (t < old) sift_up(k);
+      else sift_down(k);
+      return;
+    }
+    remove(i);
+    time_[i] = t;
+    insert(i, to);
   }
 
  private:
-  static constexpr std::size_t kArity = 4;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  static constexpr std::uint32_t kHeap = 0xfffffffeu;  // where_: in the current bucket's heap
+  static constexpr std::uint32_t kOverflow = 0xfffffffdu;
   struct Entry {
     double time;
     std::uint32_t id;
   };
-  // Ties go to the lower id, so the order of events never depends on the heap's history.
+
+  // The bucket of time t in this year (the current one or earlier: the heap), or kOverflow.
+  std::uint32_t bucket_of(double t) const {
+    if (!year_) return kOverflow;
+    const double d = (t - t0_) / w_;  // monotonic in t
+    if (!(d < static_cast<double>(buckets_))) return kOverflow;  // beyond the year, or infinite
+    return d <= 0 ? 0 : static_cast<std::uint32_t>(d);
+  }
+  void insert(std::uint32_t i, std::uint32_t to) {
+    if (to != kOverflow && to <= cur_) {
+      where_[i] = kHeap;
+      heap_.push_back({time_[i], i});
+      heap_slot_[i] = static_cast<std::uint32_t>(heap_.size() - 1);
+      sift_up(heap_.size() - 1);
+    } else {
+      push_list(i, to);
+    }
+  }
+  void remove(std::uint32_t i) {
+    if (where_[i] != kHeap) {
+      const std::uint32_t list = where_[i] == kOverflow ? static_cast<std::uint32_t>(buckets_) : where_[i];
+      if (prev_[i] != kNone) next_[prev_[i]] = next_[i];
+      else head_[list] = next_[i];
+      if (next_[i] != kNone) prev_[next_[i]] = prev_[i];
+      return;
+    }
+    const std::size_t k = heap_slot_[i];
+    heap_slot_[i] = kNone;
+    const Entry last = heap_.back();
+    heap_.pop_back();
+    if (k == heap_.size()) return;
+    place(k, last);
+    if (k > 0 && less(last, heap_[(k - 1) / 2])) sift_up(k);
+    else sift_down(k);
+  }
+  void push_list(std::uint32_t i, std::uint32_t to) {
+    where_[i] = to;
+    const std::uint32_t list = to == kOverflow ? static_cast<std::uint32_t>(buckets_) : to;
+    prev_[i] = kNone;
+    next_[i] = head_[list];
+    if (next_[i] != kNone) prev_[next_[i]] = i;
+    head_[list] = i;
+  }
+  // Makes the heap hold the earliest events; false if there are none (all infinite).
+  bool settle() {
+    while (heap_.empty()) {
+      if (year_ && cur_ + 1 < buckets_) {
+        ++cur_;
+        for (std::uint32_t i = head_[cur_]; i != kNone;) {
+          const std::uint32_t after = next_[i];
+          insert(i, cur_);
+          i = after;
+        }
+        head_[cur_] = kNone;
+      } else if (!new_year()) {
+        return false;
+      }
+    }
+    return true;
+  }
+  // Every event is in the overflow list now: start a year at the earliest finite one.
+  bool new_year() {
+    const std::uint32_t overflow = static_cast<std::uint32_t>(buckets_);
+    deltas_.clear();
+    double t_min = kInf;
+    for (std::uint32_t i = head_[overflow]; i != kNone; i = next_[i]) t_min = std::min(t_min, time_[i]);
+    if (t_min == kInf) return false;
+    for (std::uint32_t i = head_[overflow]; i != kNone; i = next_[i])
+      if (time_[i] < kInf) deltas_.push_back(time_[i] - t_min);
+    auto median = deltas_.begin() + deltas_.size() / 2;
+    std::nth_element(deltas_.begin(), median, deltas_.end());
+    double w = 4.0 * *median / static_cast<double>(buckets_);
+    if (!(w > 0) || !std::isfinite(w)) w = 1.0;  // all at one instant: any width will do
+    t0_ = t_min;
+    w_ = w;
+    cur_ = 0;
+    year_ = true;
+    std::uint32_t i = head_[overflow];
+    head_[overflow] = kNone;
+    while (i != kNone) {
+      const std::uint32_t after = next_[i];
+      insert(i, bucket_of(time_[i]));
+      i = after;
+    }
+    return true;
+  }
+
+  // Ties go to the lower id, so the order of events never depends on the queue's history.
   static bool less(const Entry& a, const Entry& b) { return a.time < b.time || (a.time == b.time && a.id < b.id); }
   void place(std::size_t k, const Entry& e) {
     heap_[k] = e;
-    slot_[e.id] = static_cast<std::uint32_t>(k);
+    heap_slot_[e.id] = static_cast<std::uint32_t>(k);
   }
   void sift_up(std::size_t k) {
     const Entry e = heap_[k];
     while (k > 0) {
-      const std::size_t parent = (k - 1) / kArity;
+      const std::size_t parent = (k - 1) / 2;
       if (!less(e, heap_[parent])) break;
       place(k, heap_[parent]);
       k = parent;
@@ -80,21 +185,27 @@ class EventQueue {
     const Entry e = heap_[k];
     const std::size_t n = heap_.size();
     for (;;) {
-      const std::size_t first = kArity * k + 1;
-      if (first >= n) break;
-      std::size_t best = first;
-      const std::size_t last = std::min(first + kArity, n);
-      for (std::size_t c = first + 1; c < last; ++c)
-        if (less(heap_[c], heap_[best])) best = c;
-      if (!less(heap_[best], e)) break;
-      place(k, heap_[best]);
-      k = best;
+      std::size_t c = 2 * k + 1;
+      if (c >= n) break;
+      if (c + 1 < n && less(heap_[c + 1], heap_[c])) ++c;
+      if (!less(heap_[c], e)) break;
+      place(k, heap_[c]);
+      k = c;
     }
     place(k, e);
   }
 
-  std::vector<Entry> heap_;          // heap order
-  std::vector<std::uint32_t> slot_;  // sphere -> heap position
+  std::size_t buckets_ = 16;
+  std::vector<double> time_;                // id -> event time
+  std::vector<std::uint32_t> where_;        // id -> bucket, kHeap or kOverflow
+  std::vector<std::uint32_t> next_, prev_;  // the bucket and overflow lists, by id
+  std::vector<std::uint32_t> head_;         // bucket -> first id; the last one is the overflow
+  std::vector<Entry> heap_;                 // the current bucket, heap order
+  std::vector<std::uint32_t> heap_slot_;    // id -> heap position
+  std::vector<double> deltas_;              // scratch for new_year()
+  std::uint32_t cur_ = 0;
+  bool year_ = false;
+  double t0_ = 0, w_ = 1;
 };
 
 }  // namespace shaker
