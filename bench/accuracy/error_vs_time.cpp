@@ -489,6 +489,10 @@ int report(int argc, char** argv) {
       }
     c.series.push_back({"1% target", {x_lo, x_hi}, {1.0, 1.0}, {}, true});
     c.series.push_back({"0.1% target", {x_lo, x_hi}, {0.1, 0.1}, {}, true});
+    // A guide to the eye: the slope of 1/sqrt(t), through the first run's last E* point.
+    const Row& end = rows.at(order.front()).back();
+    const double t_end = cpu ? end.cpu : end.wall, r_end = 100 * end.value[0][2];
+    c.series.push_back({"slope of 1/√t", {t_end / 30, t_end}, {r_end * std::sqrt(30.0), r_end}, {}, true});
     panels.push_back(std::move(c));
   }
   std::string error;
