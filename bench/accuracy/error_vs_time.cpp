@@ -178,6 +178,8 @@ int measure(int argc, char** argv) {
   }
   facts["equilibration_cycles"] = equilibration;
 
+  const long check_m = facts.contains("default_run") ? facts["default_run"]["averaging_cycles"].get<long>() : -1;
+
   // The long run: the same point, equilibration fixed, averaging until stopped.
   auto long_sets = sets;
   long_sets.push_back(fmt::format("schedule.equilibration={}", equilibration));
@@ -216,7 +218,8 @@ int measure(int argc, char** argv) {
     G.push_back(v[iG]);
     collisions += std::round(v[iPair] * n / 2) + std::round(v[iWall] * n);
     const long m = static_cast<long>(E.size());
-    if (m < next_m && m < static_cast<long>(max_avg)) return;
+    // Also at the default run's own length: there the mean and error must be the default run's.
+    if (m < next_m && m < static_cast<long>(max_avg) && m != check_m) return;
     const auto t0 = std::chrono::steady_clock::now();
     next_m = std::max(m + 1, static_cast<long>(std::ceil(static_cast<double>(m) * growth)));
     last_e = blocked_mean(E);
@@ -387,7 +390,7 @@ int report(int argc, char** argv) {
 
   const char* qname[2] = {"E*", "Γ"};
   const double targets[2] = {0.01, 0.001};
-  std::string table, fits, runs, headline_parts[2];
+  std::string table, fits, runs, checks, headline_parts[2];
   double b_lo = INFINITY, b_hi = -INFINITY;  // the free exponents (CPU time), for the headline
   int run_index = 0;
   for (const auto& run : order) {
@@ -403,6 +406,20 @@ int report(int argc, char** argv) {
       dflt = fmt::format("{:.6g} ± {:.2g} ({} + {} cycles, {:.1f} s)", d.at("E").at("mean").get<double>(),
                          d.at("E").at("error").get<double>(), d.at("equilibration_cycles").get<long>(),
                          d.at("averaging_cycles").get<long>(), d.at("wall_seconds").get<double>());
+    }
+    if (f.contains("default_run")) {
+      const auto& d = f.at("default_run");
+      const long m = d.at("averaging_cycles").get<long>();
+      for (const auto& r : rs)
+        if (r.cycle == m)
+          checks += fmt::format("- {}: at averaged cycle {} the long run has E* = {:.10g} ± {:.6g}, Γ = {:.10g} ± {:.6g}; its "
+                                "default run had E* = {:.10g} ± {:.6g}, Γ = {:.10g} ± {:.6g}{}\n",
+                                run, m, r.value[0][0], r.value[0][1], r.value[1][0], r.value[1][1],
+                                d.at("E").at("mean").get<double>(), d.at("E").at("error").get<double>(),
+                                d.at("Gamma").at("mean").get<double>(), d.at("Gamma").at("error").get<double>(),
+                                std::abs(r.value[0][0] - d.at("E").at("mean").get<double>()) <= 1e-9 * std::abs(r.value[0][0])
+                                    ? " (the same: the long run is the default run, continued)"
+                                    : " (they DIFFER: the long run is not the default run continued)");
     }
     runs += fmt::format("| {} | {} | {} | {} | {} | {} / {} | {} | {} / {} | {:.6g} ± {:.2g} | {:.6g} ± {:.2g} | {} | {} / {} |\n", run,
                         f.at("N").get<long>(), f.at("rho").get<double>(), f.at("lambda").get<double>(),
@@ -487,12 +504,22 @@ int report(int argc, char** argv) {
         }
         c.series.push_back(std::move(s));
       }
-    c.series.push_back({"1% target", {x_lo, x_hi}, {1.0, 1.0}, {}, true});
-    c.series.push_back({"0.1% target", {x_lo, x_hi}, {0.1, 0.1}, {}, true});
+    // Lines as many points, so that the legend's placement (the corner with the fewest points)
+    // keeps off them too.
+    auto line = [](const std::string& label, double t0, double t1, auto y) {
+      Series s{label, {}, {}, {}, true};
+      for (int k = 0; k <= 40; ++k) {
+        const double t = t0 * std::pow(t1 / t0, k / 40.0);
+        s.x.push_back(t), s.y.push_back(y(t));
+      }
+      return s;
+    };
+    c.series.push_back(line("1% target", x_lo, x_hi, [](double) { return 1.0; }));
+    c.series.push_back(line("0.1% target", x_lo, x_hi, [](double) { return 0.1; }));
     // A guide to the eye: the slope of 1/sqrt(t), through the first run's last E* point.
     const Row& end = rows.at(order.front()).back();
     const double t_end = cpu ? end.cpu : end.wall, r_end = 100 * end.value[0][2];
-    c.series.push_back({"slope of 1/√t", {t_end / 30, t_end}, {r_end * std::sqrt(30.0), r_end}, {}, true});
+    c.series.push_back(line("slope of 1/√t", t_end / 30, t_end, [&](double t) { return r_end * std::sqrt(t_end / t); }));
     panels.push_back(std::move(c));
   }
   std::string error;
@@ -531,6 +558,7 @@ int report(int argc, char** argv) {
         " (its first cycles are the default run's, bit for bit, being the same seed and schedule).\n\n";
   md += "| run | N | ρ | λ [σ] | equilibration cycles | equilibration wall / CPU s | averaged cycles | wall / CPU s | E* | Γ | default run: E* | load at start / end |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n" + runs + "\n";
+  if (!checks.empty()) md += "Check:\n\n" + checks + "\n";
   md += "## The 1/√t law\n\n";
   md += "rel = a / √(t − t_eq), t_eq the time at the end of equilibration, fitted in log space (exponent fixed at −1/2) over "
         "the evaluated cycles of the last decade of the run (from cycle max(50, last / 10) on); *free exponent* is the slope b "
