@@ -47,6 +47,8 @@ struct H5mdReader::Impl {
     hsize_t dims[3] = {0, 0, 0};
     if (space.getSimpleExtentNdims() != 3) throw std::runtime_error("a particle dataset is not [frames][N][3]");
     space.getSimpleExtentDims(dims);
+    if (dims[1] != static_cast<hsize_t>(run.info.n) || dims[2] != 3)
+      throw std::runtime_error(fmt::format("a particle dataset holds {} x {} values per frame, not N = {} x 3", dims[1], dims[2], run.info.n));
     if (k >= dims[0]) throw std::runtime_error(fmt::format("frame {} of {} does not exist", k, dims[0]));
     const hsize_t offset[3] = {k, 0, 0}, count[3] = {1, dims[1], 3};
     space.selectHyperslab(H5S_SELECT_SET, count, offset);
@@ -64,7 +66,7 @@ H5mdReader::H5mdReader(const std::filesystem::path& run_h5) : impl_(std::make_un
   try {
     m.file = H5::H5File(run_h5.string(), H5F_ACC_RDONLY);
   } catch (const H5::Exception& e) {
-    throw std::runtime_error(fmt::format("'{}' is not a readable HDF5 file: {}", run_h5.string(), e.getDetailMsg()));
+    throw std::runtime_error(fmt::format("'{}' is not a readable HDF5 file (truncated or corrupted?): {}", run_h5.string(), e.getDetailMsg()));
   }
   try {
     if (!path_exists(m.file, "parameters") || !path_exists(m.file, "particles/all/position/value"))
@@ -93,10 +95,12 @@ H5mdReader::H5mdReader(const std::filesystem::path& run_h5) : impl_(std::make_un
     H5::DataSet times = m.file.openDataSet("particles/all/position/time");
     hsize_t frames = 0;
     times.getSpace().getSimpleExtentDims(&frames);
+    if (frames > 0 && times.getStorageSize() < frames * sizeof(double))
+      throw std::runtime_error("particles/all/position/time is truncated");
     m.run.frame_times.resize(frames);
     if (frames > 0) times.read(m.run.frame_times.data(), H5::PredType::NATIVE_DOUBLE);
   } catch (const H5::Exception& e) {
-    throw std::runtime_error(fmt::format("'{}': {}", run_h5.string(), e.getDetailMsg()));
+    throw std::runtime_error(fmt::format("'{}' is damaged (truncated or corrupted?): {}", run_h5.string(), e.getDetailMsg()));
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(fmt::format("'{}': {}", run_h5.string(), e.what()));
   }
@@ -114,7 +118,9 @@ void H5mdReader::read_frame(std::size_t k, std::vector<Vec3>& position, std::vec
     if (impl_->has_spin) impl_->read_rows(impl_->spin, k, spin);
     else spin.clear();
   } catch (const H5::Exception& e) {
-    throw std::runtime_error(fmt::format("'{}' frame {}: {}", impl_->path.string(), k, e.getDetailMsg()));
+    throw std::runtime_error(fmt::format("'{}' frame {} is damaged (checksum or read error): {}", impl_->path.string(), k, e.getDetailMsg()));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("'{}' frame {}: {}", impl_->path.string(), k, e.what()));
   }
 }
 

@@ -62,6 +62,7 @@ class Element {
     for (hsize_t s : shape) chunk.push_back(s);
     H5::DSetCreatPropList props;
     props.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    props.setFletcher32();  // a damaged file is an error when read, not different numbers
     H5::DataSpace space(static_cast<int>(dims.size()), dims.data(), max.data());
     return g.createDataSet(name, type, space, props);
   }
@@ -94,13 +95,44 @@ void string_attribute(H5::H5Object& obj, const std::string& name, const std::str
 
 struct H5mdWriter::Impl {
   std::filesystem::path path, tmp;
-  H5::H5File file;
+  // Held by pointer: after a failed close (a full disk) HDF5 1.10 crashes when the file is
+  // closed again, as ~H5File would; such a file is let go instead (see end()).
+  std::unique_ptr<H5::H5File> file;
   std::unique_ptr<Element> position, velocity, spin, lab, box, com, rot, box_x;
   H5::Group particles, observables;
   long n = 0, samples = 0, frames = 0;
   int samples_per_cycle = 1;
   bool rough = false;
+  bool failed = false;  // a write failed: the file is not finished, so never renamed into place
   std::vector<double> buffer;
+
+  // HDF5's C++ exceptions are not std::exceptions: each write turns them into one that names
+  // the file. HDF5 keeps chunks in its caches and allocates them whole, so the disk must hold
+  // what is not flushed yet and a chunk's slack besides: a write that would eat into the
+  // reserve then is refused before HDF5 sees it (HDF5 1.10 does not survive a full disk).
+  static constexpr std::size_t kFlushEvery = std::size_t{4} << 20, kChunkSlack = std::size_t{2} << 20;
+  std::size_t unflushed = 0;
+  template <class F>
+  void writing(F&& write, std::size_t bytes = 0) {
+    ensure_free_space(tmp, unflushed + bytes + kChunkSlack);
+    try {
+      write();
+    } catch (const H5::Exception& e) {
+      failed = true;
+      throw std::runtime_error(fmt::format("cannot write '{}' (disk full?): {}", tmp.string(), e.getDetailMsg()));
+    }
+    unflushed += bytes;
+    if (unflushed > kFlushEvery) flush_now();
+  }
+  void flush_now() {
+    unflushed = 0;
+    try {
+      file->flush(H5F_SCOPE_GLOBAL);
+    } catch (const H5::Exception& e) {
+      failed = true;
+      throw std::runtime_error(fmt::format("cannot write '{}' (disk full?): {}", tmp.string(), e.getDetailMsg()));
+    }
+  }
 };
 
 H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::make_unique<Impl>()) {
@@ -113,11 +145,14 @@ H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::mak
   m.samples_per_cycle = scene.samples_per_cycle;
   H5::Exception::dontPrint();
   try {
-    m.file = H5::H5File(m.tmp.string(), H5F_ACC_TRUNC);
+    // The latest format checksums all metadata (with Fletcher-32 on the chunks, everything).
+    H5::FileAccPropList access;
+    access.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    m.file = std::make_unique<H5::H5File>(m.tmp.string(), H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   } catch (const H5::Exception& e) {
     throw std::runtime_error(fmt::format("cannot create '{}': {}", m.tmp.string(), e.getDetailMsg()));
   }
-  H5::Group h5md = m.file.createGroup("h5md");
+  H5::Group h5md = m.file->createGroup("h5md");
   const int version_numbers[2] = {1, 1};
   hsize_t two = 2;
   h5md.createAttribute("version", H5::PredType::NATIVE_INT, H5::DataSpace(1, &two))
@@ -128,7 +163,7 @@ H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::mak
   string_attribute(creator, "name", "shaker");
   string_attribute(creator, "version", version);
 
-  m.particles = m.file.createGroup("particles");
+  m.particles = m.file->createGroup("particles");
   H5::Group all = m.particles.createGroup("all");
   H5::Group box = all.createGroup("box");
   const int dim = 3;
@@ -146,14 +181,14 @@ H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::mak
   m.velocity = std::make_unique<Element>(all, "velocity", per_particle);
   if (m.rough) m.spin = std::make_unique<Element>(all, "angular_velocity", per_particle);
 
-  m.observables = m.file.createGroup("observables");
+  m.observables = m.file->createGroup("observables");
   m.lab = std::make_unique<Element>(m.observables, "kinetic_energy_lab", std::vector<hsize_t>{3});
   m.box = std::make_unique<Element>(m.observables, "kinetic_energy_box", std::vector<hsize_t>{3});
   m.com = std::make_unique<Element>(m.observables, "kinetic_energy_com", std::vector<hsize_t>{3});
   if (m.rough) m.rot = std::make_unique<Element>(m.observables, "rotational_energy", std::vector<hsize_t>{3});
   m.box_x = std::make_unique<Element>(m.observables, "box_x", std::vector<hsize_t>{});
 
-  H5::Group params = m.file.createGroup("parameters");
+  H5::Group params = m.file->createGroup("parameters");
   for (auto [name, value] : {std::pair{"N", static_cast<double>(scene.n)}, std::pair{"rho", scene.rho},
                              std::pair{"L", info.box_side}, std::pair{"lambda", info.lambda},
                              std::pair{"eps", scene.restitution.eps}, std::pair{"eps_w", scene.restitution.eps_w},
@@ -186,15 +221,15 @@ H5mdWriter::H5mdWriter(const Scene& scene, long samples, long frames) : impl_(st
   // An interrupted run renamed its file into place; a killed one left the temporary file.
   if (!std::filesystem::exists(m.tmp, ec) && std::filesystem::exists(m.path, ec)) std::filesystem::rename(m.path, m.tmp, ec);
   try {
-    m.file = H5::H5File(m.tmp.string(), H5F_ACC_RDWR);
-    m.particles = m.file.openGroup("particles");
+    m.file = std::make_unique<H5::H5File>(m.tmp.string(), H5F_ACC_RDWR);
+    m.particles = m.file->openGroup("particles");
     H5::Group all = m.particles.openGroup("all");
     const std::vector<hsize_t> per_particle{static_cast<hsize_t>(m.n), 3};
     const auto f = static_cast<hsize_t>(frames), k = static_cast<hsize_t>(samples);
     m.position = std::make_unique<Element>(all, "position", per_particle, f);
     m.velocity = std::make_unique<Element>(all, "velocity", per_particle, f);
     if (m.rough) m.spin = std::make_unique<Element>(all, "angular_velocity", per_particle, f);
-    m.observables = m.file.openGroup("observables");
+    m.observables = m.file->openGroup("observables");
     m.lab = std::make_unique<Element>(m.observables, "kinetic_energy_lab", std::vector<hsize_t>{3}, k);
     m.box = std::make_unique<Element>(m.observables, "kinetic_energy_box", std::vector<hsize_t>{3}, k);
     m.com = std::make_unique<Element>(m.observables, "kinetic_energy_com", std::vector<hsize_t>{3}, k);
@@ -207,7 +242,7 @@ H5mdWriter::H5mdWriter(const Scene& scene, long samples, long frames) : impl_(st
 
 void H5mdWriter::flush() {
   std::lock_guard lock(hdf5_lock());
-  impl_->file.flush(H5F_SCOPE_GLOBAL);
+  impl_->flush_now();
 }
 
 long H5mdWriter::samples() const { return impl_->samples; }
@@ -230,9 +265,11 @@ void H5mdWriter::write(const Frame& f) {
     m.buffer[3 * i + 2] = f.position[i].z();
   }
   const long step = static_cast<long>(std::llround(f.time * m.samples_per_cycle));
-  m.position->append(step, f.time, m.buffer.data());
-  m.velocity->append(step, f.time, f.velocity.front().data());
-  if (m.spin && !f.angular_velocity.empty()) m.spin->append(step, f.time, f.angular_velocity.front().data());
+  m.writing([&] {
+    m.position->append(step, f.time, m.buffer.data());
+    m.velocity->append(step, f.time, f.velocity.front().data());
+    if (m.spin && !f.angular_velocity.empty()) m.spin->append(step, f.time, f.angular_velocity.front().data());
+  }, (m.spin ? 9 : 6) * sizeof(double) * m.n);
   ++m.frames;
 }
 
@@ -240,11 +277,13 @@ void H5mdWriter::observe(const EnergySample& e) {
   std::lock_guard lock(hdf5_lock());
   auto& m = *impl_;
   const long step = m.samples++;
-  m.lab->append(step, e.time, e.lab.data());
-  m.box->append(step, e.time, e.box.data());
-  m.com->append(step, e.time, e.com.data());
-  if (m.rot) m.rot->append(step, e.time, e.rot.data());
-  m.box_x->append(step, e.time, &e.box_x);
+  m.writing([&] {
+    m.lab->append(step, e.time, e.lab.data());
+    m.box->append(step, e.time, e.box.data());
+    m.com->append(step, e.time, e.com.data());
+    if (m.rot) m.rot->append(step, e.time, e.rot.data());
+    m.box_x->append(step, e.time, &e.box_x);
+  }, 32 * sizeof(double));
 }
 
 void H5mdWriter::end() {
@@ -258,9 +297,20 @@ void H5mdWriter::end() {
   m.com.reset();
   m.rot.reset();
   m.box_x.reset();
-  m.particles.close();
-  m.observables.close();
-  m.file.close();
+  if (m.failed) {
+    (void)m.file.release();  // HDF5 failed a write: the file stays run.h5.tmp, never closed again
+    return;
+  }
+  try {
+    m.writing([&] {
+      m.particles.close();
+      m.observables.close();
+      m.file->close();
+    });
+  } catch (const std::runtime_error&) {
+    (void)m.file.release();
+    throw;
+  }
   std::error_code ec;
   std::filesystem::rename(m.tmp, m.path, ec);
   if (ec) throw std::runtime_error(fmt::format("cannot rename '{}': {}", m.tmp.string(), ec.message()));

@@ -1,5 +1,7 @@
 #include "shaker/outputs.hpp"
 
+#include <sys/statvfs.h>
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -11,13 +13,26 @@
 
 namespace shaker {
 
+void ensure_free_space(const std::filesystem::path& file, std::size_t bytes) {
+  struct statvfs fs;
+  if (statvfs(file.parent_path().c_str(), &fs) != 0) return;  // unknown: let the write itself tell
+  if (static_cast<double>(fs.f_bavail) * fs.f_frsize < static_cast<double>(bytes + kDiskReserve))
+    throw std::runtime_error(fmt::format("cannot write '{}': the disk is full (less than {} MiB free)",
+                                         file.string(), kDiskReserve >> 20));
+}
+
 void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
   const auto tmp = std::filesystem::path(path.string() + ".tmp");
   {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
     out.flush();
-    if (!out) throw std::runtime_error(fmt::format("cannot write '{}' (disk full or folder not writable?)", tmp.string()));
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);  // no half file left behind, and the space back
+      throw std::runtime_error(fmt::format("cannot write '{}' (disk full or folder not writable?)", path.string()));
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
@@ -66,6 +81,7 @@ std::uint64_t TimeSeriesWriter::flush() {
 
 void TimeSeriesWriter::write(const EnergySample& e, const CollisionCounts& c) {
   if (!enabled_) return;
+  if (++rows_ % 64 == 0) ensure_free_space(tmp_, 64 * 256);  // a statvfs per 64 rows of < 256 bytes
   out_ << e.time << ',' << e.box_x << ',' << e.box_v << ',' << e.total() << ',' << e.lab.x() << ','
        << e.lab.y() << ',' << e.lab.z() << ',' << e.box.x() << ',' << e.com.x() << ',' << e.gamma();
   if (rough_) out_ << ',' << e.rot.x() << ',' << e.rot.y() << ',' << e.rot.z();

@@ -194,6 +194,7 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
 
   auto begin_averaging = [&](long done, const CollisionCounts& counts_now, const EnergySample& e) {
     phase = RunPhase::Averaging;
+    st.averaging_began = true;
     averaging_start = done;
     counts_at_start = counts_now;
     // Histogram range: 6 standard deviations of the widest axis, plus the wall speed.
@@ -315,7 +316,8 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
         else if (done >= 2 * W && done % static_cast<long>(W) == 0) start_averaging = window_steady();
         if (!start_averaging && done >= scene.max_cycles) {
           result.status = "not steady";
-          result.steady_note = fmt::format("E* and the x-energy fraction still drift after {} cycles (schedule.max_cycles)", done);
+          result.steady_note = fmt::format("E* and the x-energy fraction still drift after {} cycles (schedule.max_cycles): "
+                                           "no steady-state mean is reported", done);
           phase = RunPhase::Done;
         }
         if (start_averaging) begin_averaging(done, counts_now, e);
@@ -374,19 +376,29 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
     result.status = std::string("failed: ") + err.what();
   }
 
-  // Final state into the trajectory, then close every sink.
-  const EnergySample e_end = sim->energies();
-  if (h5) emit({h5.get()}, e_end);
-  for (FrameSink* s : trajectory_sinks) s->end();
-  for (FrameSink* s : picture_sinks) s->end();
+  // Final state into the trajectory, then close every sink. An output that cannot be written
+  // (a full disk) must not cost the others, nor the numbers: each is tried, the first failure
+  // becomes the status, and summary.json is written last.
+  std::vector<std::string> write_errors;
+  auto attempt = [&](const std::function<void()>& write) {
+    try {
+      write();
+    } catch (const std::exception& err) {
+      write_errors.push_back(err.what());
+    }
+  };
+  attempt([&] {
+    if (h5) emit({h5.get()}, sim->energies());
+  });
+  for (FrameSink* s : trajectory_sinks) attempt([&] { s->end(); });
+  for (FrameSink* s : picture_sinks) attempt([&] { s->end(); });
 
   result.wall_seconds = wall_before + std::chrono::duration<double>(Clock::now() - start).count();
   result.counts = sim->counts();
   result.collisions_per_second = result.counts.collisions() / std::max(result.wall_seconds, 1e-9);
   result.cycles_total = static_cast<long>(cycles.size());
-  const bool averaged = phase == RunPhase::Done && result.status == "ok";
-  result.equilibration_cycles = averaged || result.status == "interrupted" ? averaging_start : result.cycles_total;
-  if (averaging_start > 0 || phase != RunPhase::Equilibrating) {
+  result.equilibration_cycles = st.averaging_began ? averaging_start : result.cycles_total;
+  if (st.averaging_began) {
     result.averaging_cycles = result.cycles_total - averaging_start;
     result.counts_averaging = minus(result.counts, counts_at_start);
   }
@@ -429,8 +441,9 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
       }
     }
   }
-  series.close();
-  write_run_outputs(result);
+  attempt([&] { series.close(); });
+  if (!write_errors.empty() && result.status.rfind("failed", 0) != 0) result.status = "failed: " + write_errors.front();
+  write_run_outputs(result);  // throws (naming the file) when even this cannot be written
   if (scene.frames_every > 0 && !hooks.skip_render_plugin) plot_energy_fractions(result);
   if (phase == RunPhase::Done) {
     std::error_code ec;

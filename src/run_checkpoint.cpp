@@ -91,7 +91,8 @@ void save_run_state(CheckpointWriter& out, const RunState& s, const RunResult& r
   out.put("run/reals", std::vector<double>{s.profile_samples, s.wall_seconds_before});
   out.put("run/integers", std::vector<std::int64_t>{s.samples, static_cast<std::int64_t>(s.phase), s.averaging_start,
                                                     s.current.samples, s.frames_done, s.trajectory_done, s.frame_index,
-                                                    s.h5_samples, s.h5_frames, r.averaging_restarts});
+                                                    s.h5_samples, s.h5_frames, r.averaging_restarts,
+                                                    s.averaging_began ? 1 : 0});
   out.put("run/series_bytes", std::vector<std::uint64_t>{s.series_bytes});
   save_histogram(out, "run/velocity_lab", r.velocity_lab);
   save_histogram(out, "run/velocity_box", r.velocity_box);
@@ -99,7 +100,7 @@ void save_run_state(CheckpointWriter& out, const RunState& s, const RunResult& r
 }
 
 void load_run_state(const CheckpointReader& in, const Scene& scene, std::size_t width, RunState& s, RunResult& r) {
-  const auto integers = in.get<std::int64_t>("run/integers", 10);
+  const auto integers = in.get<std::int64_t>("run/integers", 11);
   s.samples = integers[0];
   if (integers[1] < 0 || integers[1] > static_cast<std::int64_t>(RunPhase::Done)) in.fail("run/integers", "unknown phase");
   s.phase = static_cast<RunPhase>(integers[1]);
@@ -111,6 +112,7 @@ void load_run_state(const CheckpointReader& in, const Scene& scene, std::size_t 
   s.h5_samples = integers[7];
   s.h5_frames = integers[8];
   r.averaging_restarts = static_cast<int>(integers[9]);
+  s.averaging_began = integers[10] != 0;
 
   const auto cycles = in.get<double>("run/cycles");
   if (cycles.size() % width != 0) in.fail("run/cycles", fmt::format("not whole rows of {}", width));

@@ -29,6 +29,7 @@ struct CycleSums {
 struct RunState {
   long samples = 0;                              // samples taken
   RunPhase phase = RunPhase::Equilibrating;
+  bool averaging_began = false;                  // (phase Done does not tell)
   long averaging_start = 0;                      // first averaged cycle
   CollisionCounts counts_at_start;               // at averaging_start
   std::vector<std::vector<double>> cycles;       // per-cycle values (cycle_names()), all cycles

@@ -105,3 +105,8 @@ add_test(NAME "cli: signal_then_resume"
 expect_shaker(resume_missing 1 "" "/nonexistent/run/checkpoint\\.h5: no checkpoint there" run --resume /nonexistent/run)
 expect_shaker(resume_with_scene 108 "" "scene excludes --resume" run ${data}/tiny_sweep.toml --resume /tmp)
 expect_shaker(run_needs_scene 106 "" "a scene file or --resume RUN_DIR" run)
+# A full disk (a small tmpfs; skipped where mounting is not allowed): a clear error, nothing half-written.
+add_test(NAME "cli: disk_full"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint/disk_full.sh $<TARGET_FILE:shaker>
+                 ${PROJECT_SOURCE_DIR}/scenes/demo.toml ${CMAKE_CURRENT_BINARY_DIR}/disk-full-test)
+set_tests_properties("cli: disk_full" PROPERTIES SKIP_RETURN_CODE 77)

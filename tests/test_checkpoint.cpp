@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "shaker/checkpoint.hpp"
+#include "shaker/h5md_reader.hpp"
 #include "shaker/run.hpp"
 
 using namespace shaker;
@@ -228,4 +229,38 @@ TEST_CASE("resuming what cannot be resumed is a clear error", "[checkpoint]") {
     std::ofstream(dir / "timeseries.csv") << "time\n";
     REQUIRE_THROWS_WITH(resume_run(dir), Catch::Contains("cannot resume") && Catch::Contains("timeseries.csv"));
   }
+}
+
+TEST_CASE("a damaged run.h5 is a clear error for its readers", "[checkpoint]") {
+  const auto dir = test::fresh_dir("damaged-run-h5");
+  Scene s = test::scene_from("", {"system.N=60", "schedule.equilibration=1", "schedule.averaging_cycles=3",
+                                  "output.trajectory_every=0.5"});
+  s.out_dir = dir;
+  run_scene(s);
+  const std::string bytes = file_text(dir / "run.h5");
+  const auto damaged = dir / "damaged" / "run.h5";
+  std::filesystem::create_directories(damaged.parent_path());
+  // Reads everything `shaker render` reads; std::runtime_error naming the file is the only way out.
+  auto read_all = [&](const std::string& image) {
+    std::ofstream(damaged, std::ios::binary) << image;
+    const H5mdReader reader(damaged);
+    std::vector<Vec3> p, v, w;
+    for (std::size_t k = 0; k < reader.run().frame_times.size(); ++k) reader.read_frame(k, p, v, w);
+  };
+  REQUIRE_NOTHROW(read_all(bytes));
+  for (std::size_t keep : {std::size_t{0}, std::size_t{512}, bytes.size() / 2, bytes.size() - 8})
+    REQUIRE_THROWS_WITH(read_all(bytes.substr(0, keep)), Catch::Contains("damaged/run.h5"));
+  int refused = 0, flips = 0;
+  for (std::size_t k = 0; k < bytes.size(); k += 97, ++flips) {
+    std::string image = bytes;
+    image[k] = static_cast<char>(image[k] ^ 0x21);
+    try {
+      read_all(image);
+    } catch (const std::runtime_error& e) {
+      REQUIRE_THAT(e.what(), Catch::Contains("damaged/run.h5"));
+      ++refused;
+    }
+  }
+  INFO(refused << " of " << flips << " flips refused");
+  REQUIRE(refused > 0);
 }

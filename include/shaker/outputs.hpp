@@ -12,6 +12,13 @@
 
 namespace shaker {
 
+// The streams that grow during a run (timeseries.csv, run.h5) leave this much free on the disk,
+// so that a full disk stops them cleanly with room to close run.h5 (HDF5 1.10 does not survive
+// running out of space) and to write summary.json.
+constexpr std::size_t kDiskReserve = std::size_t{1} << 20;
+// Throws, naming `file`, unless `bytes` more can be written beside it and kDiskReserve stay free.
+void ensure_free_space(const std::filesystem::path& file, std::size_t bytes);
+
 // Writes text to path atomically (path.tmp, then rename); throws with the path on failure.
 void write_file_atomic(const std::filesystem::path& path, const std::string& text);
 
@@ -26,6 +33,7 @@ class TimeSeriesWriter {
   void close();  // renames into place
  private:
   bool enabled_, rough_;
+  std::uint64_t rows_ = 0;
   std::filesystem::path path_, tmp_;
   std::ofstream out_;
 };
