@@ -22,6 +22,8 @@ start=$(date +%s)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" --target error_vs_time -j "${JOBS:-2}" >/dev/null
 tool="$build/bench/error_vs_time"
+# What was built: the commit, and whether the working tree had uncommitted changes.
+built="built $(date -u '+%Y-%m-%d %H:%M') UTC from $(git describe --always --dirty 2>/dev/null || echo unknown)"
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -32,7 +34,7 @@ for spec in run20:20000 run26:400000; do
   rm -rf "$work/$run"  # the runs' own folders (timeseries.csv, run.h5): large, not needed
 done
 
-note="$(git describe --always --dirty 2>/dev/null || echo unknown), $(nproc) cores, uptime: $(uptime | sed 's/^ *//')"
+note="$built; $(nproc) cores; both runs measured in $(( $(date +%s) - start )) s of wall time; uptime at the end: $(uptime | sed 's/^ *//')"
 "$tool" report --csv "$work/run20.csv" --csv "$work/run26.csv" \
   --out-csv docs/results/error_vs_time.csv --out-json docs/results/error_vs_time.json \
   --md docs/results/error_vs_time.md --png docs/figures/error_vs_time.png \

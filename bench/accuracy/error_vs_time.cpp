@@ -528,15 +528,22 @@ int report(int argc, char** argv) {
 
   // The Markdown.
   const auto& any = all_facts.at(order.front());
+  double load_lo = INFINITY, load_hi = 0;  // 1-minute load averages read at the start and end of each run
+  for (const auto& run : order)
+    for (const char* key : {"load_start", "load_end"}) {
+      const double l = std::stod(all_facts.at(run).at(key).get<std::string>());
+      load_lo = std::min(load_lo, l), load_hi = std::max(load_hi, l);
+    }
+  const std::string load_range = load_lo == load_hi ? fmt::format("{:.1f}", load_lo) : fmt::format("{:.1f} to {:.1f}", load_lo, load_hi);
   std::string md;
   md += fmt::format("<!-- written by `{}`; shaker {}{}; {} -->\n", command, shaker::version, note.empty() ? "" : " (" + note + ")", now_utc());
   md += "# Run time against error (Table 1's runs 20 and 26)\n\n## Headline\n\n";
   md += fmt::format(
-      "How long a run must be for a given accuracy: on {} ({} cores, load average {} at the start), {}, and {}. "
+      "How long a run must be for a given accuracy: on {} ({} cores, 1-minute load average {} during the runs), {}, and {}. "
       "Over the last decade of each run the blocking errors of E* and Γ fall as t^b with b from {:.2f} to {:.2f} "
       "(1/√t is b = −0.5: each further decimal of accuracy costs 100 times the run time; figure: "
       "`docs/figures/error_vs_time.png`).\n\n",
-      cpu_model(), sysconf(_SC_NPROCESSORS_ONLN), any.at("load_start").get<std::string>().substr(0, 4), headline_parts[0],
+      cpu_model(), sysconf(_SC_NPROCESSORS_ONLN), load_range, headline_parts[0],
       headline_parts[1], b_lo, b_hi);
   md += "## Time to reach a relative standard error\n\n";
   md += "Times are of the whole run (set-up and equilibration included). The bold figures are what an m-cycle run "
