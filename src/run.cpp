@@ -51,18 +51,10 @@ std::vector<double> cycle_values(const CycleSums& c, const CollisionCounts& dcou
 }
 
 CollisionCounts minus(const CollisionCounts& a, const CollisionCounts& b) {
-  CollisionCounts d;
-  d.pair = a.pair - b.pair;
-  d.wall_x_low = a.wall_x_low - b.wall_x_low;
-  d.wall_x_high = a.wall_x_high - b.wall_x_high;
-  d.oncoming = a.oncoming - b.oncoming;
-  d.offgoing = a.offgoing - b.offgoing;
-  d.paper_double = a.paper_double - b.paper_double;
-  d.wall_lateral = a.wall_lateral - b.wall_lateral;
-  d.cell_crossings = a.cell_crossings - b.cell_crossings;
-  d.stale = a.stale - b.stale;
-  d.tc_elastic = a.tc_elastic - b.tc_elastic;
-  return d;
+  auto d = a.values();
+  const auto less = b.values();
+  for (std::size_t k = 0; k < d.size(); ++k) d[k] -= less[k];
+  return CollisionCounts::from_values(d);
 }
 
 void init_histogram(Histogram& h, double half_width, int bins) {

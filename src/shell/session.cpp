@@ -19,17 +19,12 @@ constexpr std::size_t velocity_pool_values = 200'000;
 
 bool starts_with(const std::string& text, const char* prefix) { return text.rfind(prefix, 0) == 0; }
 
-CollisionCounts operator+(CollisionCounts a, const CollisionCounts& b) {
-  a.pair += b.pair;
-  a.wall_x_low += b.wall_x_low;
-  a.wall_x_high += b.wall_x_high;
-  a.oncoming += b.oncoming;
-  a.offgoing += b.offgoing;
-  a.paper_double += b.paper_double;
-  a.wall_lateral += b.wall_lateral;
-  a.cell_crossings += b.cell_crossings;
-  a.stale += b.stale;
-  return a;
+// Counter by counter (through values(), so that no counter is forgotten).
+CollisionCounts operator+(const CollisionCounts& a, const CollisionCounts& b) {
+  auto sum = a.values();
+  const auto more = b.values();
+  for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += more[k];
+  return CollisionCounts::from_values(sum);
 }
 
 }  // namespace
