@@ -100,7 +100,13 @@ int main(int argc, char** argv) {
         if (quick && std::string(n) == "1000000") continue;
         cases.push_back({fmt::format("periodic rho={}", rho), kPeriodic, {std::string("system.N=") + n, std::string("system.rho=") + rho}});
       }
+    // The regimes of issue 6: tiny and huge N, nearly empty and nearly jammed, huge and tiny amplitude.
+    cases.push_back({"periodic rho=0.5", kPeriodic, {"system.N=100", "system.rho=0.5"}});
+    cases.push_back({"periodic rho=0.99", kPeriodic, {"system.N=10000", "system.rho=0.99"}});
+    cases.push_back({"periodic rho=0.01", kPeriodic, {"system.N=10000", "system.rho=0.01"}});
+    cases.push_back({"shaker rho=0.5, lambda=100", kShaker, {"system.N=500", "system.rho=0.5", "shaker.lambda=100"}});
     cases.push_back({"Table 1 run 20 (rho=0.9, lambda=1)", kShaker, {"system.N=500", "system.rho=0.9"}});
+    cases.push_back({"Table 1 run 21 (rho=0.99, lambda=1)", kShaker, {"system.N=500", "system.rho=0.99"}});
     cases.push_back({"Table 1 run 26 (rho=0.4, lambda=0.01)", kShaker, {"system.N=500", "system.rho=0.4", "shaker.lambda=0.01"}});
     cases.push_back({"Table 1 run 12 (rho=0.01)", kShaker, {"system.N=500", "system.rho=0.01"}});
   }

@@ -40,7 +40,7 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const InitialState& state
 template <class Rule>
 void EventLoop<Rule>::build_cells() {
   build_grid();
-  next_.assign(spheres_.size(), -1);
+  cell_.assign(spheres_.size(), 0);
   prev_.assign(spheres_.size(), -1);
   const double X = box_.X(now_);
   for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
@@ -119,19 +119,19 @@ int EventLoop<Rule>::cell_of(const Vec3& p) const {
 
 template <class Rule>
 void EventLoop<Rule>::link(std::uint32_t i, int cell) {
-  spheres_[i].cell = cell;
+  cell_[i] = cell;
   prev_[i] = -1;
-  next_[i] = head_[cell];
+  spheres_[i].next = head_[cell];
   if (head_[cell] >= 0) prev_[head_[cell]] = static_cast<std::int32_t>(i);
   head_[cell] = static_cast<std::int32_t>(i);
 }
 
 template <class Rule>
 void EventLoop<Rule>::unlink(std::uint32_t i) {
-  const int cell = spheres_[i].cell;
-  if (prev_[i] >= 0) next_[prev_[i]] = next_[i];
-  else head_[cell] = next_[i];
-  if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+  const std::int32_t next = spheres_[i].next;
+  if (prev_[i] >= 0) spheres_[prev_[i]].next = next;
+  else head_[cell_[i]] = next;
+  if (next >= 0) prev_[next] = prev_[i];
 }
 
 // Calls f(j, shift) for every sphere j in the 27 cells around `cell`.
@@ -139,7 +139,7 @@ template <class Rule>
 template <class F>
 void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
   for (const Reach& k : reach(cell, 0))
-    for (int j = head_[cell + k.offset]; j >= 0; j = next_[j]) f(j, Vec3(k.shift[0], k.shift[1], k.shift[2]));
+    for (int j = head_[cell + k.offset]; j >= 0; j = spheres_[j].next) f(j, Vec3(k.shift[0], k.shift[1], k.shift[2]));
 }
 
 // The next wall contact or cell crossing: per axis, the exit from the cell's interval (whose
@@ -148,7 +148,7 @@ template <class Rule>
 void EventLoop<Rule>::predict_boundary(std::uint32_t i) {
   const Sphere& s = spheres_[i];
   Boundary best;
-  const auto c = cell_coords(s.cell);
+  const auto c = cell_coords(cell_[i]);
   const double X = box_.X(now_);
   for (int d = 0; d < 3; ++d) {
     double lo = c[d] * cell_side_[d], hi = lo + cell_side_[d];
@@ -182,8 +182,9 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
   double dt_best = best.time - now;
   std::int32_t partner = -1;
   // i itself needs no test: it is at its own time, so d = 0 and it does not approach.
-  for (const Reach& k : reach(s.cell, reach_set(whole_stencil, dim, side))) {
-    std::int32_t j = head_[s.cell + k.offset];
+  const int cell = cell_[i];
+  for (const Reach& k : reach(cell, reach_set(whole_stencil, dim, side))) {
+    std::int32_t j = head_[cell + k.offset];
     if (j < 0) continue;  // most cells are empty at moderate densities
     const double rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
     do {
@@ -197,7 +198,8 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
         dt_best = dt;
         partner = j;
       }
-    } while ((j = next_[j]) >= 0);
+      j = b.next;
+    } while (j >= 0);
   }
   if (partner >= 0) best = {now + dt_best, partner, spheres_[partner].count};
 }
@@ -343,7 +345,7 @@ template <class Rule>
 void EventLoop<Rule>::cross_cell(std::uint32_t i, int dim, int side) {
   Sphere& s = spheres_[i];
   advance(s);
-  auto c = cell_coords(s.cell);
+  auto c = cell_coords(cell_[i]);
   c[dim] += side;
   if (c[dim] < 0) {
     c[dim] = nc_[dim] - 1;
@@ -414,7 +416,7 @@ void EventLoop<Rule>::check_sphere(std::uint32_t i) const {
                                        "(box-frame coordinate {:.15g}, L = {:.15g})",
                                        id_[i], d, time(), x, L_));
   }
-  for_each_neighbour(s.cell, [&](int j, const Vec3& shift) {
+  for_each_neighbour(cell_[i], [&](int j, const Vec3& shift) {
     if (static_cast<std::uint32_t>(j) == i) return;
     const Sphere& b = spheres_[j];
     const double dist = (s.r - (b.r + b.v * (now_ - b.t) + shift)).norm();
@@ -430,7 +432,7 @@ double EventLoop<Rule>::min_pair_distance() const {
   for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
     const Sphere& s = spheres_[i];
     const Vec3 ri = s.r + s.v * (now_ - s.t);
-    for_each_neighbour(s.cell, [&](int j, const Vec3& shift) {
+    for_each_neighbour(cell_[i], [&](int j, const Vec3& shift) {
       if (static_cast<std::uint32_t>(j) <= i) return;
       const Sphere& b = spheres_[j];
       best = std::min(best, (ri - (b.r + b.v * (now_ - b.t) + shift)).norm());
@@ -469,10 +471,10 @@ void EventLoop<Rule>::reorder() {
   events_since_reorder_ = 0;
   const std::size_t n = spheres_.size();
   std::vector<std::uint32_t> start(head_.size() + 1, 0);
-  for (const Sphere& s : spheres_) ++start[s.cell + 1];
+  for (const std::int32_t c : cell_) ++start[c + 1];
   for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
   std::vector<std::uint32_t> order(n);
-  for (std::uint32_t i = 0; i < n; ++i) order[start[spheres_[i].cell]++] = i;
+  for (std::uint32_t i = 0; i < n; ++i) order[start[cell_[i]]++] = i;
   auto permute = [&](auto& v) {
     if (v.empty()) return;
     std::remove_reference_t<decltype(v)> sorted(n);
@@ -480,12 +482,13 @@ void EventLoop<Rule>::reorder() {
     v.swap(sorted);
   };
   permute(spheres_);
+  permute(cell_);
   permute(id_);
   permute(spin_);
   permute(last_offgoing_);
   permute(last_pair_time_);
   std::fill(head_.begin(), head_.end(), -1);
-  for (std::uint32_t i = static_cast<std::uint32_t>(n); i-- > 0;) link(i, spheres_[i].cell);
+  for (std::uint32_t i = static_cast<std::uint32_t>(n); i-- > 0;) link(i, cell_[i]);
   resynchronise();
 }
 

@@ -62,7 +62,7 @@ class EventLoop final : public Simulation {
     double t;            // the sphere's own time
     Vec3 v;              // lab-frame velocity
     std::uint32_t count; // velocity changes so far (invalidates partners' predictions)
-    std::int32_t cell;
+    std::int32_t next;   // the next sphere in its cell's list (-1: none), read with the sphere
   };
   // Each sphere has two predictions, and the queue holds the earlier: its next wall contact
   // or cell crossing, and its next pair contact. Keeping them apart lets a cell crossing keep
@@ -140,7 +140,8 @@ class EventLoop final : public Simulation {
   EventQueue queue_;
   int nc_[3];
   double cell_side_[3];
-  std::vector<std::int32_t> head_, next_, prev_;
+  std::vector<std::int32_t> cell_;  // slot -> its cell
+  std::vector<std::int32_t> head_, prev_;
   std::vector<std::uint8_t> cell_class_;           // cell -> its stencil class
   std::vector<Reach> stencils_[64][7];             // class -> reach_set -> cells in reach
   double now_ = 0;

@@ -39,7 +39,7 @@ void EventLoop<Rule>::save(CheckpointWriter& out, const std::string& group) cons
   std::vector<Vec3> r, v;
   std::vector<double> t, bound_time, pair_time;
   std::vector<std::uint32_t> count, partner_count;
-  std::vector<std::int32_t> cell, partner;
+  std::vector<std::int32_t> cell, partner, next;
   std::vector<std::int8_t> bound;  // kind, dim, side per sphere
   for (std::size_t i = 0; i < spheres_.size(); ++i) {
     const Sphere& s = spheres_[i];
@@ -47,7 +47,8 @@ void EventLoop<Rule>::save(CheckpointWriter& out, const std::string& group) cons
     v.push_back(s.v);
     t.push_back(s.t);
     count.push_back(s.count);
-    cell.push_back(s.cell);
+    cell.push_back(cell_[i]);
+    next.push_back(s.next);
     bound_time.push_back(bounds_[i].time);
     bound.insert(bound.end(), {static_cast<std::int8_t>(bounds_[i].kind), bounds_[i].dim, bounds_[i].side});
     pair_time.push_back(pairs_[i].time);
@@ -70,7 +71,7 @@ void EventLoop<Rule>::save(CheckpointWriter& out, const std::string& group) cons
   out.put(g + "last_offgoing", last_offgoing_);
   out.put(g + "counts_at_check", counts_at_check_);
   out.put(g + "head", head_);
-  out.put(g + "next", next_);
+  out.put(g + "next", next);
   out.put(g + "prev", prev_);
   std::vector<double> heap_time;
   std::vector<std::uint32_t> heap_id;
@@ -122,8 +123,8 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
     s.t = t[i];
     if (s.t > now_) bad("t", "a sphere is ahead of the clock");
     s.count = count[i];
-    s.cell = cell[i];
   }
+  cell_ = cell;
   std::vector<bool> seen(n, false);
   for (std::uint32_t id : id_) {
     if (id >= n || seen[id]) bad("id", "not a permutation of the sphere ids");
@@ -158,14 +159,15 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
 
   build_grid();
   head_ = in.get<std::int32_t>(g + "head", head_.size());
-  next_ = in.get<std::int32_t>(g + "next", n);
+  const auto next = in.get<std::int32_t>(g + "next", n);
+  for (std::size_t i = 0; i < n; ++i) spheres_[i].next = next[i];
   prev_ = in.get<std::int32_t>(g + "prev", n);
   // Every sphere in the list of its own cell exactly once, linked both ways.
   std::size_t linked = 0;
   std::fill(seen.begin(), seen.end(), false);
   for (std::size_t c = 0; c < head_.size(); ++c)
-    for (std::int32_t j = head_[c], before = -1; j != -1; before = j, j = next_[j]) {
-      if (j < 0 || j >= static_cast<std::int32_t>(n) || seen[j] || spheres_[j].cell != static_cast<std::int32_t>(c) ||
+    for (std::int32_t j = head_[c], before = -1; j != -1; before = j, j = spheres_[j].next) {
+      if (j < 0 || j >= static_cast<std::int32_t>(n) || seen[j] || cell_[j] != static_cast<std::int32_t>(c) ||
           prev_[j] != before)
         bad("next", "the cell lists are damaged");
       seen[j] = true;
