@@ -11,6 +11,8 @@ echo "== unit tests under ASan + UBSan"
 cmake -S "$here" -B "$here/build-asan" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" -DSHAKER_RENDER=OFF -DSHAKER_SANITIZE=ON >/dev/null
 cmake --build "$here/build-asan" -j"$(nproc)" --target test_shaker test_theory
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# Leaks inside libhdf5 on damaged files (the checkpoint and run.h5 damage tests) are HDF5's.
+export LSAN_OPTIONS=suppressions="$here/fuzz/lsan-hdf5.supp"
 # The [physics] cases are long statistical runs; the rest exercise every code path.
 (cd "$here/build-asan/tests" && ./test_shaker "~[physics]" && ./theory/test_theory)
 
@@ -53,5 +55,5 @@ for extra in "" "--set system.beta=0.2 --set system.tc=1e-4 --set system.wall_ru
   cp "$seed/checkpoint.h5" "$corpus/seed-$(printf '%s' "$extra" | md5sum | cut -c1-8).h5"
 done
 cp "$here"/tests/data/fuzz/*.h5 "$corpus"/ 2>/dev/null || true
-LSAN_OPTIONS=suppressions="$here/fuzz/lsan-hdf5.supp" ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 "$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+"$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
   -print_final_stats=1 -artifact_prefix="$here/build-asan/checkpoint-" "$corpus" 2>&1 | tail -n 12
