@@ -183,8 +183,17 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
   std::int32_t partner = -1;
   // i itself needs no test: it is at its own time, so d = 0 and it does not approach.
   const int cell = cell_[i];
-  for (const Reach& k : reach(cell, reach_set(whole_stencil, dim, side))) {
-    std::int32_t j = head_[cell + k.offset];
+  const auto& cells = reach(cell, reach_set(whole_stencil, dim, side));
+  // First every cell's first sphere, fetched ahead without a branch, so that the cache misses
+  // of the 27 cells overlap instead of queueing behind each mispredicted empty-cell test.
+  std::int32_t first[27];
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    first[k] = head_[cell + cells[k].offset];
+    __builtin_prefetch(&spheres_[std::max(first[k], 0)]);
+  }
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const Reach& k = cells[c];
+    std::int32_t j = first[c];
     if (j < 0) continue;  // most cells are empty at moderate densities
     const double rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
     do {
