@@ -400,8 +400,8 @@ void EventLoop<Rule>::check_collapse() {
     if (changes > 1'000'000) busiest.emplace_back(changes, id);
   }
   const double mean = static_cast<double>(total) / spheres_.size();
+  std::sort(busiest.rbegin(), busiest.rend());  // busiest first: the test is on the busiest sphere
   if (busiest.empty() || busiest.front().first < 100 * mean) return;
-  std::sort(busiest.rbegin(), busiest.rend());
   std::string who;
   for (std::size_t k = 0; k < std::min<std::size_t>(busiest.size(), 5); ++k)
     who += fmt::format("{}{} ({} collisions)", k ? ", " : "", busiest[k].second, busiest[k].first);
