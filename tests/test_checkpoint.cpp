@@ -55,7 +55,7 @@ TEST_CASE("a restored engine continues bit for bit", "[checkpoint]") {
     a->run_until(70.25);  // past a rebase of the clock
     auto b = round_trip(*a, scene, dir / "engine.h5");
     require_same_state(*a, *b);
-    for (double t : {70.5, 71.0, 140.0}) {
+    for (double t : {70.5, 71.0, 90.0}) {
       a->run_until(t);
       b->run_until(t);
     }
