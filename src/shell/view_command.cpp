@@ -112,7 +112,7 @@ CLI::App* add_view_command(CLI::App& app) {
 }
 
 int run_view_command() {
-  auto& o = options();
+  [[maybe_unused]] auto& o = options();  // unused without the render loader
   // Before anything loads VTK: without a display say so, never let a window abort the process.
   const char* display = std::getenv("DISPLAY");
   if (!display || !*display)
