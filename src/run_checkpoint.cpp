@@ -1,10 +1,10 @@
 #include <cmath>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "run_state.hpp"
 #include "shaker/checkpoint.hpp"
+#include "shaker/lines.hpp"
 
 namespace shaker {
 
@@ -56,18 +56,12 @@ void load_histogram(const CheckpointReader& in, const std::string& g, int bins, 
 
 void save_scene(CheckpointWriter& out, const Scene& scene) {
   out.put_text("scene/file", scene.source.string());
-  out.put_text("scene/settings", fmt::format("{}", fmt::join(scene.settings, "\n")));
+  out.put_text("scene/settings", join_lines(scene.settings));
 }
 
 Scene scene_of_checkpoint(const CheckpointReader& in, const std::string& label) {
-  std::vector<std::string> settings;
-  const std::string text = in.get_text("scene/settings");
-  std::size_t from = 0;
-  for (std::size_t nl; (nl = text.find('\n', from)) != std::string::npos; from = nl + 1)
-    settings.push_back(text.substr(from, nl - from));
-  if (from < text.size()) settings.push_back(text.substr(from));
   try {
-    auto points = parse_scene("", in.get_text("scene/file"), settings);
+    auto points = parse_scene("", in.get_text("scene/file"), split_lines(in.get_text("scene/settings")));
     if (points.size() != 1) throw SceneError(label, "scene/settings", "not a single scene");
     return std::move(points.front().scene);
   } catch (const SceneError& e) {

@@ -22,6 +22,7 @@
 
 #include <fmt/format.h>
 
+#include "shaker/lines.hpp"
 #include "shaker/shell.hpp"
 #include "shaker/version.hpp"
 
@@ -89,18 +90,6 @@ std::vector<Vec3> read_element(const H5::H5File& file, const std::string& path, 
   return rows;
 }
 
-std::string join_lines(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& l : lines) out += l + "\n";
-  return out;
-}
-std::vector<std::string> split_lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
 
 }  // namespace
 
