@@ -233,8 +233,7 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
     save_run_state(out, st, result);
     out.commit();
   };
-  const long stop_after_samples =
-      hooks.stop_after_cycles >= 0 ? std::lround(hooks.stop_after_cycles * spc) : hooks.stop_after_samples;
+  const long stop_after_samples = hooks.stop_after_cycles >= 0 ? std::lround(hooks.stop_after_cycles * spc) : -1;
   const long checkpoint_samples =
       scene.checkpoint_every > 0 ? std::max(1L, std::lround(scene.checkpoint_every * spc)) : 0;
   try {

@@ -160,13 +160,13 @@ TEST_CASE("an interrupted run resumed from its checkpoint ends bit for bit as an
   // twice in a row; trajectory frames, histograms, profiles and rough spheres all carried over.
   struct Variant {
     std::vector<std::string> sets;
-    std::vector<long> stops;  // samples after which the run is interrupted, in turn
+    std::vector<double> stops;  // cycles after which the run is interrupted, in turn
     bool rough;
   };
   const std::vector<Variant> variants = {
-      {{"schedule.equilibration=4", "schedule.averaging_cycles=12"}, {37, 150}, false},
+      {{"schedule.equilibration=4", "schedule.averaging_cycles=12"}, {3.7, 15.0}, false},
       {{"schedule.equilibration_window=4", "schedule.collisions_per_sphere=300", "schedule.min_averaging_cycles=10",
-        "system.beta=0.3"}, {61}, true},
+        "system.beta=0.3"}, {6.1}, true},
   };
   for (const auto& v : variants) {
     auto sets = v.sets;
@@ -182,10 +182,10 @@ TEST_CASE("an interrupted run resumed from its checkpoint ends bit for bit as an
     Scene parts = whole;
     parts.out_dir = dir / "parts";
     RunHooks hooks;
-    hooks.stop_after_samples = v.stops.front();
+    hooks.stop_after_cycles = v.stops.front();
     REQUIRE(run_scene(parts, hooks).status == "interrupted");
     for (std::size_t k = 1; k < v.stops.size(); ++k) {
-      hooks.stop_after_samples = v.stops[k];
+      hooks.stop_after_cycles = v.stops[k];
       REQUIRE(resume_run(parts.out_dir, hooks).status == "interrupted");
     }
     const RunResult resumed = resume_run(parts.out_dir);
@@ -204,7 +204,7 @@ TEST_CASE("periodic checkpoints do not change a run", "[checkpoint]") {
   with.checkpoint_every = 0.5;
   with.out_dir = dir / "with";
   RunHooks hooks;
-  hooks.stop_after_samples = 7 * plain.samples_per_cycle + 3;  // after the checkpoint at 7 cycles
+  hooks.stop_after_cycles = 7.15;  // after the checkpoint at 7 cycles
   run_scene(with, hooks);
   REQUIRE(std::filesystem::exists(with.out_dir / "checkpoint.h5"));
   resume_run(with.out_dir);
@@ -218,7 +218,7 @@ TEST_CASE("resuming what cannot be resumed is a clear error", "[checkpoint]") {
   Scene s = test::scene_from("", {"system.N=50", "schedule.equilibration=1", "schedule.averaging_cycles=2"});
   s.out_dir = dir;
   RunHooks hooks;
-  hooks.stop_after_samples = 25;
+  hooks.stop_after_cycles = 1.25;
   run_scene(s, hooks);
   std::string bytes = file_text(dir / "checkpoint.h5");
   SECTION("truncated") {

@@ -31,8 +31,8 @@ struct RunHooks {
   std::vector<FrameSink*> extra_sinks;            // get the picture frames (render.frames_every)
   bool skip_render_plugin = false;                // picture frames only to extra_sinks (tests)
   const std::atomic<bool>* stop = nullptr;        // set (e.g. by SIGINT) to end the run early
-  long stop_after_samples = -1;                   // stop as if interrupted after this many samples in all,
-  double stop_after_cycles = -1;                  // or cycles (-1: never)
+  double stop_after_cycles = -1;                  // stop as if interrupted after this many cycles in all
+                                                  // (fractions stop mid-cycle; -1: never)
 };
 
 // One histogram per axis (velocity, or angular velocity for rough spheres), normalised to a
