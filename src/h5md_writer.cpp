@@ -118,19 +118,21 @@ struct H5mdWriter::Impl {
     try {
       write();
     } catch (const H5::Exception& e) {
-      failed = true;
-      throw std::runtime_error(fmt::format("cannot write '{}' (disk full?): {}", tmp.string(), e.getDetailMsg()));
+      fail(e);
     }
     unflushed += bytes;
     if (unflushed > kFlushEvery) flush_now();
+  }
+  [[noreturn]] void fail(const H5::Exception& e) {
+    failed = true;
+    throw std::runtime_error(fmt::format("cannot write '{}' (disk full?): {}", tmp.string(), e.getDetailMsg()));
   }
   void flush_now() {
     unflushed = 0;
     try {
       file->flush(H5F_SCOPE_GLOBAL);
     } catch (const H5::Exception& e) {
-      failed = true;
-      throw std::runtime_error(fmt::format("cannot write '{}' (disk full?): {}", tmp.string(), e.getDetailMsg()));
+      fail(e);
     }
   }
 };
