@@ -16,6 +16,16 @@ export LSAN_OPTIONS=suppressions="$here/fuzz/lsan-hdf5.supp"
 # The [physics] cases are long statistical runs; the rest exercise every code path.
 (cd "$here/build-asan/tests" && ./test_shaker "~[physics]" && ./theory/test_theory)
 
+# A fuzzer's report of a crash comes before its final statistics: show both when it fails.
+run_fuzzer() {
+  local log="$1"; shift
+  if "$@" >"$log" 2>&1; then tail -n 12 "$log"; return 0; fi
+  local status=$?
+  grep -m 60 -E "runtime error|ERROR|SUMMARY|^ *#[0-9]+ |Test unit written|Base64" "$log" || true
+  tail -n 8 "$log"
+  return "$status"
+}
+
 echo "== scene parser under libFuzzer for ${seconds} s"
 fuzz="$here/build-asan/scene_fuzzer"
 # NDEBUG as in the product: toml++ (compiled in here, so that the fuzzer sees its branches)
@@ -29,8 +39,8 @@ clang++-14 -std=c++20 -O1 -g -DNDEBUG -fsanitize=fuzzer,address,undefined -fno-s
 corpus="$here/build-asan/scene-corpus"
 mkdir -p "$corpus"
 cp "$here"/scenes/*.toml "$here"/tests/data/*.toml "$here"/tests/data/fuzz/*.toml "$corpus"/
-"$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-  -artifact_prefix="$here/build-asan/" "$corpus" 2>&1 | tail -n 12
+run_fuzzer "$here/build-asan/scene_fuzzer.log" "$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -print_final_stats=1 -artifact_prefix="$here/build-asan/" "$corpus"
 
 echo "== checkpoint reader under libFuzzer for ${seconds} s"
 # The reader, the scene it holds and the engine's and schedule's validation, as --resume runs
@@ -55,5 +65,5 @@ for extra in "" "--set system.beta=0.2 --set system.tc=1e-4 --set system.wall_ru
   cp "$seed/checkpoint.h5" "$corpus/seed-$(printf '%s' "$extra" | md5sum | cut -c1-8).h5"
 done
 cp "$here"/tests/data/fuzz/*.h5 "$corpus"/ 2>/dev/null || true
-"$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-  -print_final_stats=1 -artifact_prefix="$here/build-asan/checkpoint-" "$corpus" 2>&1 | tail -n 12
+run_fuzzer "$here/build-asan/checkpoint_fuzzer.log" "$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -print_final_stats=1 -artifact_prefix="$here/build-asan/checkpoint-" "$corpus"

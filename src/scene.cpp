@@ -94,6 +94,10 @@ Key integer(std::string key, Int Scene::*field, std::string def, long long lo, l
               auto d = v.value_exact<double>();
               if (!d || std::floor(*d) != *d || std::isinf(*d))
                 throw Reject{"expected an integer, got " + type_name(v)};
+              // Range first: casting a double beyond int64 is undefined (found by the fuzzer).
+              // 0x1p63 itself rounds equal to double(INT64_MAX) yet does not fit.
+              if (*d < static_cast<double>(lo) || *d > static_cast<double>(hi) || *d >= 0x1p63)
+                throw Reject{fmt::format("{} is outside [{}, {}]", *d, lo, hi)};
               x = static_cast<int64_t>(*d);
             }
             if (*x < lo || *x > hi) throw Reject{fmt::format("{} is outside [{}, {}]", *x, lo, hi)};

@@ -36,6 +36,11 @@ TEST_CASE("scene errors name the file, the key and the reason", "[scene]") {
       {"[system]\nN = \"many\"\n", "system.N", "expected an integer"},
       {"[system]\nN = 0\n", "system.N", "outside [1,"},
       {"[system]\nN = 2.5\n", "system.N", "expected an integer"},
+      // Whole floats beyond int64 (found by the fuzzer: the cast was undefined).
+      {"[system]\nN = 66668666666666666666666666660.5500\n", "system.N", "outside [1,"},
+      {"[system]\nN = -1e300\n", "system.N", "outside [1,"},
+      {"[schedule]\nseed = 1e19\n", "schedule.seed", "outside [0,"},
+      {"[schedule]\nseed = 9223372036854775808.0\n", "schedule.seed", "outside [0,"},
       {"[system]\neps = 1.5\n", "system.eps", "outside [0, 1]"},
       {"[system]\neps = -0.1\n", "system.eps", "outside [0, 1]"},
       {"[system]\nbeta = 2\n", "system.beta", "outside [-1, 1]"},
