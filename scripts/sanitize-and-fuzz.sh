@@ -1,10 +1,19 @@
 #!/usr/bin/env bash
 # The unit tests under AddressSanitizer and UndefinedBehaviorSanitizer, then the scene parser
-# under libFuzzer for a fixed budget. Part of the README's test command and of CI.
-#   bash scripts/sanitize-and-fuzz.sh [FUZZ_SECONDS]   (default 60)
+# and the checkpoint reader under libFuzzer for a fixed budget. Part of the README's test
+# command and of CI.
+#   bash scripts/sanitize-and-fuzz.sh            CI: a fixed seed and a fixed number of inputs
+#                                                (about a minute each), so that CI is repeatable
+#   bash scripts/sanitize-and-fuzz.sh SECONDS    exploration: a fresh seed, SECONDS each
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-seconds=${1:-60}
+seconds=${1:-}
+if [ -n "$seconds" ]; then
+  budget() { echo "-max_total_time=$seconds"; }
+else
+  # The counts take about 50 s each here; the time cap only guards a much slower machine.
+  budget() { echo "-seed=1 -runs=$1 -max_total_time=300"; }
+fi
 
 echo "== unit tests under ASan + UBSan"
 # -O1: a quick build that still runs the tests at a useful speed.
@@ -26,7 +35,7 @@ run_fuzzer() {
   return "$status"
 }
 
-echo "== scene parser under libFuzzer for ${seconds} s"
+echo "== scene parser under libFuzzer"
 fuzz="$here/build-asan/scene_fuzzer"
 # NDEBUG as in the product: toml++ (compiled in here, so that the fuzzer sees its branches)
 # has internal assertions that fire before its own graceful error for some malformed keys.
@@ -39,10 +48,10 @@ clang++-14 -std=c++20 -O1 -g -DNDEBUG -fsanitize=fuzzer,address,undefined -fno-s
 corpus="$here/build-asan/scene-corpus"
 mkdir -p "$corpus"
 cp "$here"/scenes/*.toml "$here"/tests/data/*.toml "$here"/tests/data/fuzz/*.toml "$corpus"/
-run_fuzzer "$here/build-asan/scene_fuzzer.log" "$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+run_fuzzer "$here/build-asan/scene_fuzzer.log" "$fuzz" $(budget 150000) -timeout=10 -rss_limit_mb=2048 \
   -print_final_stats=1 -artifact_prefix="$here/build-asan/" "$corpus"
 
-echo "== checkpoint reader under libFuzzer for ${seconds} s"
+echo "== checkpoint reader under libFuzzer"
 # The reader, the scene it holds and the engine's and schedule's validation, as --resume runs
 # them. HDF5 checksums its metadata and (Fletcher-32) every chunk, so most mutations are
 # refused at the door; those that pass must meet the validation.
@@ -65,5 +74,5 @@ for extra in "" "--set system.beta=0.2 --set system.tc=1e-4 --set system.wall_ru
   cp "$seed/checkpoint.h5" "$corpus/seed-$(printf '%s' "$extra" | md5sum | cut -c1-8).h5"
 done
 cp "$here"/tests/data/fuzz/*.h5 "$corpus"/ 2>/dev/null || true
-run_fuzzer "$here/build-asan/checkpoint_fuzzer.log" "$fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+run_fuzzer "$here/build-asan/checkpoint_fuzzer.log" "$fuzz" $(budget 12000) -timeout=10 -rss_limit_mb=2048 \
   -print_final_stats=1 -artifact_prefix="$here/build-asan/checkpoint-" "$corpus"

@@ -17,6 +17,7 @@
 
 #include "shaker/contact.hpp"
 #include "shaker/event_queue.hpp"
+#include "shaker/huge_pages.hpp"
 #include "shaker/simulation.hpp"
 
 namespace shaker {
@@ -130,18 +131,18 @@ class EventLoop final : public Simulation {
   Rule rule_;
   double L_;
   bool periodic_[3];
-  std::vector<Sphere> spheres_;          // in cell order (see reorder()), not in id order
+  HotVector<Sphere> spheres_;          // in cell order (see reorder()), not in id order
   std::vector<std::uint32_t> id_;        // slot -> the sphere's id (its index in the scene)
   std::vector<Vec3> spin_;               // angular velocities, rough spheres only
-  std::vector<Boundary> bounds_;
-  std::vector<PairEvent> pairs_;
+  HotVector<Boundary> bounds_;
+  HotVector<PairEvent> pairs_;
   std::vector<double> last_pair_time_;      // TC model only: time of each sphere's last pair collision
   std::vector<std::int8_t> last_offgoing_;  // paper wall rule: x-wall side of the last hit if off-going
   EventQueue queue_;
   int nc_[3];
   double cell_side_[3];
-  std::vector<std::int32_t> cell_;  // slot -> its cell
-  std::vector<std::int32_t> head_, prev_;
+  HotVector<std::int32_t> cell_;  // slot -> its cell
+  HotVector<std::int32_t> head_, prev_;
   std::vector<std::uint8_t> cell_class_;           // cell -> its stencil class
   std::vector<Reach> stencils_[64][7];             // class -> reach_set -> cells in reach
   double now_ = 0;

@@ -70,9 +70,9 @@ void EventLoop<Rule>::save(CheckpointWriter& out, const std::string& group) cons
   out.put(g + "last_pair_time", last_pair_time_);
   out.put(g + "last_offgoing", last_offgoing_);
   out.put(g + "counts_at_check", counts_at_check_);
-  out.put(g + "head", head_);
+  out.put(g + "head", std::vector<std::int32_t>(head_.begin(), head_.end()));
   out.put(g + "next", next);
-  out.put(g + "prev", prev_);
+  out.put(g + "prev", std::vector<std::int32_t>(prev_.begin(), prev_.end()));
   std::vector<double> heap_time;
   std::vector<std::uint32_t> heap_id;
   queue_.export_to(heap_time, heap_id);
@@ -124,7 +124,7 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
     if (s.t > now_) bad("t", "a sphere is ahead of the clock");
     s.count = count[i];
   }
-  cell_ = cell;
+  cell_.assign(cell.begin(), cell.end());
   std::vector<bool> seen(n, false);
   for (std::uint32_t id : id_) {
     if (id >= n || seen[id]) bad("id", "not a permutation of the sphere ids");
@@ -158,10 +158,12 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
   if (!counts_at_check_.empty() && counts_at_check_.size() != n) bad("counts_at_check", "one per sphere, or none");
 
   build_grid();
-  head_ = in.get<std::int32_t>(g + "head", head_.size());
+  const auto head = in.get<std::int32_t>(g + "head", head_.size());
+  head_.assign(head.begin(), head.end());
   const auto next = in.get<std::int32_t>(g + "next", n);
   for (std::size_t i = 0; i < n; ++i) spheres_[i].next = next[i];
-  prev_ = in.get<std::int32_t>(g + "prev", n);
+  const auto prev = in.get<std::int32_t>(g + "prev", n);
+  prev_.assign(prev.begin(), prev.end());
   // Every sphere in the list of its own cell exactly once, linked both ways.
   std::size_t linked = 0;
   std::fill(seen.begin(), seen.end(), false);

@@ -16,6 +16,8 @@
 #include <limits>
 #include <vector>
 
+#include "shaker/huge_pages.hpp"
+
 namespace shaker {
 
 class EventQueue {
@@ -41,7 +43,7 @@ class EventQueue {
   double time(std::uint32_t i) const { return time_[i]; }
   // Checkpoints: every id's event time, in id order; import refuses anything else.
   void export_to(std::vector<double>& times, std::vector<std::uint32_t>& ids) const {
-    times = time_;
+    times.assign(time_.begin(), time_.end());
     ids.resize(time_.size());
     for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = i;
   }
@@ -196,12 +198,12 @@ class EventQueue {
   }
 
   std::size_t buckets_ = 16;
-  std::vector<double> time_;                // id -> event time
-  std::vector<std::uint32_t> where_;        // id -> bucket, kHeap or kOverflow
-  std::vector<std::uint32_t> next_, prev_;  // the bucket and overflow lists, by id
-  std::vector<std::uint32_t> head_;         // bucket -> first id; the last one is the overflow
+  HotVector<double> time_;                // id -> event time
+  HotVector<std::uint32_t> where_;        // id -> bucket, kHeap or kOverflow
+  HotVector<std::uint32_t> next_, prev_;  // the bucket and overflow lists, by id
+  HotVector<std::uint32_t> head_;         // bucket -> first id; the last one is the overflow
   std::vector<Entry> heap_;                 // the current bucket, heap order
-  std::vector<std::uint32_t> heap_slot_;    // id -> heap position
+  HotVector<std::uint32_t> heap_slot_;    // id -> heap position
   std::vector<double> deltas_;              // scratch for new_year()
   std::uint32_t cur_ = 0;
   bool year_ = false;
