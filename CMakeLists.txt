@@ -9,8 +9,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 # -ffp-contract=off: results must not depend on whether the compiler fuses a*b+c.
+# -fno-math-errno: nothing reads errno, and with it sqrt is one instruction that vectorises
+# (results are unchanged: sqrt is correctly rounded either way).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-add_compile_options(-Wall -Wextra -ffp-contract=off)
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
 
 option(SHAKER_RENDER "Build the VTK render plugin" ON)
 option(SHAKER_TESTS "Build the tests" ON)

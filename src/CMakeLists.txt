@@ -17,6 +17,10 @@ add_library(shaker_core STATIC
   scene.cpp
   statistics.cpp
 )
+# The pair scan computes every candidate's delay and then selects (event_loop.cpp); GCC
+# vectorises that only if it may compute a quotient that is then discarded, which
+# -fno-trapping-math allows. Nothing enables floating-point traps; values are unchanged.
+set_source_files_properties(event_loop.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(shaker_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shaker_core

@@ -170,7 +170,10 @@ void EventLoop<Rule>::predict_boundary(std::uint32_t i) {
 
 // Pair contacts of i with the spheres of the given cells, kept if earlier than pairs_[i]:
 // the hot loop, on locals, written out in components (Eigen's expression templates cost ~3x
-// here). i's position is imaged instead of each partner's.
+// here). i's position is imaged instead of each partner's. Whether a pair approaches, and then
+// whether it meets, are coin flips that a branch predictor loses about half the time, so the
+// candidates are gathered first, then every delay is computed without a branch (vectorised),
+// and the earliest is kept.
 template <class Rule>
 __attribute__((target_clones("default", "arch=x86-64-v3")))
 void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, int side) {
@@ -191,25 +194,38 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
     first[k] = head_[cell + cells[k].offset];
     __builtin_prefetch(&spheres_[std::max(first[k], 0)]);
   }
+  constexpr int kChunk = 32;
+  alignas(32) double dx[kChunk], dy[kChunk], dz[kChunk], ux[kChunk], uy[kChunk], uz[kChunk], dt[kChunk];
+  std::int32_t who[kChunk];
+  int m = 0;
+  auto evaluate = [&]() __attribute__((always_inline)) {
+    for (int k = 0; k < m; ++k) dt[k] = pair_contact_delay_select(dx[k], dy[k], dz[k], ux[k], uy[k], uz[k], speed);
+    for (int k = 0; k < m; ++k)
+      if (dt[k] < dt_best) {
+        dt_best = dt[k];
+        partner = who[k];
+      }
+    m = 0;
+  };
+  // Into slot m: the separation of i's image from sphere j and their relative velocity.
+  auto gather = [&](std::int32_t j, double rx, double ry, double rz) {
+    const Sphere& b = spheres_[j];
+    const double lag = now - b.t;
+    ux[m] = vix - b.v.x(), uy[m] = viy - b.v.y(), uz[m] = viz - b.v.z();
+    dx[m] = rx - (b.r.x() + b.v.x() * lag), dy[m] = ry - (b.r.y() + b.v.y() * lag),
+    dz[m] = rz - (b.r.z() + b.v.z() * lag);
+    who[m] = j;
+    return b.next;
+  };
   for (std::size_t c = 0; c < cells.size(); ++c) {
     const Reach& k = cells[c];
-    std::int32_t j = first[c];
-    if (j < 0) continue;  // most cells are empty at moderate densities
     const double rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
-    do {
-      const Sphere& b = spheres_[j];
-      const double vx = vix - b.v.x(), vy = viy - b.v.y(), vz = viz - b.v.z();
-      const double lag = now - b.t;
-      const double dx = rx - (b.r.x() + b.v.x() * lag), dy = ry - (b.r.y() + b.v.y() * lag),
-                   dz = rz - (b.r.z() + b.v.z() * lag);
-      const double dt = pair_contact_delay(dx, dy, dz, vx, vy, vz, speed);
-      if (dt < dt_best) {
-        dt_best = dt;
-        partner = j;
-      }
-      j = b.next;
-    } while (j >= 0);
+    for (std::int32_t j = first[c]; j >= 0;) {
+      j = gather(j, rx, ry, rz);
+      if (++m == kChunk) evaluate();
+    }
   }
+  evaluate();
   if (partner >= 0) best = {now + dt_best, partner, spheres_[partner].count};
 }
 

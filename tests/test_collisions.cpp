@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "shaker/collision.hpp"
 #include "shaker/contact.hpp"
@@ -42,6 +44,28 @@ TEST_CASE("pair contact time agrees with bisection on the distance", "[collision
   // Receding pairs never collide, even when touching.
   CHECK(std::isinf(pair_contact_delay(Vec3(1, 0, 0), Vec3(1e-3, 0, 0))));
   CHECK(pair_contact_delay(Vec3(1 - 1e-15, 0, 0), Vec3(-1, 0, 0)) == 0.0);
+}
+
+TEST_CASE("the branch-free pair contact delay is bit for bit the branching one", "[collision]") {
+  Rng rng(11);
+  int finite = 0, touching = 0;
+  for (int c = 0; c < 100000; ++c) {
+    // Every branch: receding, approaching and hitting or missing, touching (a hair inside).
+    const double reach = c % 10 == 0 ? 1.0 - 1e-14 * rng.uniform() : 0.5 + 3.0 * rng.uniform();
+    const Vec3 d = random_unit(rng) * reach;
+    const Vec3 u = random_vector(rng) * (c % 7 == 0 ? 1e-12 : 1.0);
+    const double speed = std::abs(u.x()) + std::abs(u.y()) + std::abs(u.z());
+    const double want = pair_contact_delay(d.x(), d.y(), d.z(), u.x(), u.y(), u.z(), speed);
+    const double got = pair_contact_delay_select(d.x(), d.y(), d.z(), u.x(), u.y(), u.z(), speed);
+    if (std::isfinite(want)) ++finite;
+    if (want == 0.0) ++touching;
+    std::uint64_t want_bits, got_bits;  // bit for bit: 0 and -0 differ
+    std::memcpy(&want_bits, &want, 8);
+    std::memcpy(&got_bits, &got, 8);
+    if (want_bits != got_bits) FAIL_CHECK("d = " << d.transpose() << ", u = " << u.transpose() << ": " << want << " vs " << got);
+  }
+  CHECK(finite > 10000);
+  CHECK(touching > 100);
 }
 
 TEST_CASE("rough pair impacts conserve momentum and angular momentum, and lose the SPEC energy", "[collision]") {

@@ -25,6 +25,21 @@ inline double pair_contact_delay(double dx, double dy, double dz, double ux, dou
   return c / (-b + std::sqrt(disc));  // this form avoids cancellation
 }
 
+// The same delay with every case computed and the right one selected, so that a loop over
+// many pairs has no unpredictable branch and vectorises; bit for bit equal to the above (the
+// chosen value comes from the same operations; the others are discarded).
+inline double pair_contact_delay_select(double dx, double dy, double dz, double ux, double uy, double uz,
+                                        double speed_scale) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double b = dx * ux + dy * uy + dz * uz;
+  const double c = dx * dx + dy * dy + dz * dz - 1.0;
+  const double disc = b * b - (ux * ux + uy * uy + uz * uz) * c;
+  double t = c / (-b + std::sqrt(disc > 0 ? disc : 0.0));  // in flight, meeting
+  t = disc <= 0 ? inf : t;
+  t = c <= 0 ? (b < -kTouchingApproach * speed_scale ? 0.0 : inf) : t;
+  return b >= 0 ? inf : t;
+}
+
 inline double pair_contact_delay(const Vec3& d, const Vec3& u, double speed_scale = 1.0) {
   return pair_contact_delay(d.x(), d.y(), d.z(), u.x(), u.y(), u.z(), speed_scale);
 }
