@@ -245,6 +245,12 @@ void EventLoop<Rule>::run_until(double t_abs) {
   while (queue_.top_time() < t_end) {
     const std::uint32_t i = queue_.top();
     now_ = std::max(now_, queue_.top_time());
+    {  // the next event's sphere and predictions start coming while this one is done
+      const std::uint32_t after = queue_.runner_up();
+      __builtin_prefetch(&spheres_[after]);
+      __builtin_prefetch(&pairs_[after]);
+      __builtin_prefetch(&bounds_[after]);
+    }
     const PairEvent& p = pairs_[i];
     if (p.time <= bounds_[i].time) {
       if (p.partner >= 0 && spheres_[p.partner].count == p.partner_count) {

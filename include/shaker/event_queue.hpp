@@ -41,6 +41,13 @@ class EventQueue {
   std::uint32_t top() { return settle() ? heap_[0].id : 0; }
   double top_time() { return settle() ? heap_[0].time : kInf; }
   double time(std::uint32_t i) const { return time_[i]; }
+  // After top(): the id most likely to come next (the earlier child of the top), or the top
+  // itself when the current bucket holds nothing else. For prefetching only.
+  std::uint32_t runner_up() const {
+    if (heap_.size() < 2) return heap_.empty() ? 0 : heap_[0].id;
+    if (heap_.size() == 2 || less(heap_[1], heap_[2])) return heap_[1].id;
+    return heap_[2].id;
+  }
   // Checkpoints: every id's event time, in id order; import refuses anything else.
   void export_to(std::vector<double>& times, std::vector<std::uint32_t>& ids) const {
     times.assign(time_.begin(), time_.end());
