@@ -220,7 +220,14 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
   for (std::size_t c = 0; c < cells.size(); ++c) {
     const Reach& k = cells[c];
     const double rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
-    for (std::int32_t j = first[c]; j >= 0;) {
+    // The first sphere is gathered unconditionally (sphere 0 stands in for an empty cell and
+    // is then not counted), so that an empty cell costs no misprediction.
+    const std::int32_t j0 = first[c];
+    std::int32_t j = gather(std::max(j0, 0), rx, ry, rz);
+    j = j0 < 0 ? -1 : j;
+    m += j0 >= 0;
+    if (m == kChunk) evaluate();
+    while (j >= 0) {
       j = gather(j, rx, ry, rz);
       if (++m == kChunk) evaluate();
     }
