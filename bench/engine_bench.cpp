@@ -1,6 +1,7 @@
 // Collisions per second of the event loop: periodic elastic fluids across N and density, and
 // the shaker runs of Table 1. Prints a Markdown table; see bench/README.md.
-//   bench_engine [--quick] [--per K] [N rho ...]   (K: timed collisions per sphere, default 100)
+//   bench_engine [--quick] [--per K] [N rho ...] [key=value ...]
+//   (K: timed collisions per sphere, default 100; key=value: a scene override for every case)
 // Besides wall time it reports the thread's CPU time, which other jobs on a loaded machine
 // disturb less (they still share the caches).
 #include <chrono>
@@ -90,6 +91,15 @@ int main(int argc, char** argv) {
     per_sphere = std::atof(args[1].c_str());
     args.erase(args.begin(), args.begin() + 2);
   }
+  // Any key=value argument is a scene override for every case (e.g. system.cell_size=1.5).
+  std::vector<std::string> extra;
+  for (auto it = args.begin(); it != args.end();)
+    if (it->find('=') != std::string::npos) {
+      extra.push_back(*it);
+      it = args.erase(it);
+    } else {
+      ++it;
+    }
   std::vector<Case> cases;
   if (!args.empty()) {
     for (std::size_t k = 0; k + 1 < args.size(); k += 2)
@@ -112,5 +122,8 @@ int main(int argc, char** argv) {
   }
   std::printf("| system | N | collisions | wall s | M coll/s (wall) | ns/coll (wall) | M coll/s (CPU) | ns/coll (CPU) |"
               " events/coll (crossings, stale) |\n|---|---|---|---|---|---|---|---|---|\n");
-  for (const auto& c : cases) measure(c, per_sphere);
+  for (auto& c : cases) {
+    c.sets.insert(c.sets.end(), extra.begin(), extra.end());
+    measure(c, per_sphere);
+  }
 }
