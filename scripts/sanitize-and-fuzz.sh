@@ -3,7 +3,7 @@
 # and the checkpoint reader under libFuzzer for a fixed budget. Part of the README's test
 # command and of CI.
 #   bash scripts/sanitize-and-fuzz.sh            CI: a fixed seed and a fixed number of inputs
-#                                                (about a minute each), so that CI is repeatable
+#                                                (30-40 s each here), so that CI is repeatable
 #   bash scripts/sanitize-and-fuzz.sh SECONDS    exploration: a fresh seed, SECONDS each
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -11,7 +11,7 @@ seconds=${1:-}
 if [ -n "$seconds" ]; then
   budget() { echo "-max_total_time=$seconds"; }
 else
-  # The counts take about 50 s each here; the time cap only guards a much slower machine.
+  # The counts take 32 s and 37 s here; the time cap only guards a much slower machine.
   budget() { echo "-seed=1 -runs=$1 -max_total_time=300"; }
 fi
 

@@ -188,7 +188,7 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
   const int cell = cell_[i];
   const auto& cells = reach(cell, reach_set(whole_stencil, dim, side));
   // First every cell's first sphere, fetched ahead without a branch, so that the cache misses
-  // of the 27 cells overlap instead of queueing behind each mispredicted empty-cell test.
+  // of the 27 cells overlap instead of queueing one behind the other.
   std::int32_t first[27];
   for (std::size_t k = 0; k < cells.size(); ++k) {
     first[k] = head_[cell + cells[k].offset];
