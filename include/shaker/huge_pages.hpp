@@ -37,10 +37,8 @@ struct HugePageAllocator {
     if (n * sizeof(T) < kHugePage) ::operator delete(p, kLine);
     else std::free(p);
   }
-  template <class U>
+  template <class U>  // stateless: any two are interchangeable (C++20 derives !=)
   bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
-  template <class U>
-  bool operator!=(const HugePageAllocator<U>&) const noexcept { return false; }
 };
 
 // A vector of the engine's hot state.
