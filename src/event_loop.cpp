@@ -83,7 +83,7 @@ void EventLoop<Rule>::build_grid() {
   const int stride[3] = {nc_[1] * nc_[2], nc_[2], 1};
   for (int cls = 0; cls < 64; ++cls) {
     const int ac[3] = {cls >> 4, (cls >> 2) & 3, cls & 3};
-    for (auto& set : stencils_[cls]) set.clear();
+    for (auto& set : stencils_[cls]) set = Stencil{};
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
@@ -99,9 +99,14 @@ void EventLoop<Rule>::build_grid() {
             r.shift[d] = step[d] * L_;
           }
           if (beyond_wall) continue;
-          stencils_[cls][0].push_back(r);
+          const bool shifted = r.shift[0] != 0 || r.shift[1] != 0 || r.shift[2] != 0;
+          auto add = [&](Stencil& set) {
+            set.cells.push_back(r);
+            set.shifted = set.shifted || shifted;
+          };
+          add(stencils_[cls][0]);
           for (int d = 0; d < 3; ++d)
-            if (step[d] != 0) stencils_[cls][reach_set(false, d, step[d])].push_back(r);
+            if (step[d] != 0) add(stencils_[cls][reach_set(false, d, step[d])]);
         }
   }
 }
@@ -138,7 +143,7 @@ void EventLoop<Rule>::unlink(std::uint32_t i) {
 template <class Rule>
 template <class F>
 void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
-  for (const Reach& k : reach(cell, 0))
+  for (const Reach& k : reach(cell, 0).cells)
     for (int j = head_[cell + k.offset]; j >= 0; j = spheres_[j].next) f(j, Vec3(k.shift[0], k.shift[1], k.shift[2]));
 }
 
@@ -186,13 +191,20 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
   std::int32_t partner = -1;
   // i itself needs no test: it is at its own time, so d = 0 and it does not approach.
   const int cell = cell_[i];
-  const auto& cells = reach(cell, reach_set(whole_stencil, dim, side));
-  // First every cell's first sphere, fetched ahead without a branch, so that the cache misses
-  // of the 27 cells overlap instead of queueing one behind the other.
+  const Stencil& stencil = reach(cell, reach_set(whole_stencil, dim, side));
+  const std::vector<Reach>& cells = stencil.cells;
+  // First every cell's first sphere, fetched ahead, so that the cache misses of the 27 cells
+  // overlap instead of queueing one behind the other; the occupied cells are listed without a
+  // branch (about half are empty, at random, which a branch predictor would lose).
   std::int32_t first[27];
+  std::uint8_t in_cell[27];
+  int occupied = 0;
   for (std::size_t k = 0; k < cells.size(); ++k) {
-    first[k] = head_[cell + cells[k].offset];
-    __builtin_prefetch(&spheres_[std::max(first[k], 0)]);
+    const std::int32_t j = head_[cell + cells[k].offset];
+    __builtin_prefetch(&spheres_[std::max(j, 0)]);
+    first[occupied] = j;
+    in_cell[occupied] = static_cast<std::uint8_t>(k);
+    occupied += j >= 0;
   }
   constexpr int kChunk = 32;
   alignas(32) double dx[kChunk], dy[kChunk], dz[kChunk], ux[kChunk], uy[kChunk], uz[kChunk], dt[kChunk];
@@ -208,7 +220,7 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
     m = 0;
   };
   // Into slot m: the separation of i's image from sphere j and their relative velocity.
-  auto gather = [&](std::int32_t j, double rx, double ry, double rz) {
+  auto gather = [&](std::int32_t j, double rx, double ry, double rz) __attribute__((always_inline)) {
     const Sphere& b = spheres_[j];
     const double lag = now - b.t;
     ux[m] = vix - b.v.x(), uy[m] = viy - b.v.y(), uz[m] = viz - b.v.z();
@@ -217,21 +229,23 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
     who[m] = j;
     return b.next;
   };
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    const Reach& k = cells[c];
-    const double rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
-    // The first sphere is gathered unconditionally (sphere 0 stands in for an empty cell and
-    // is then not counted), so that an empty cell costs no misprediction.
-    const std::int32_t j0 = first[c];
-    std::int32_t j = gather(std::max(j0, 0), rx, ry, rz);
-    j = j0 < 0 ? -1 : j;
-    m += j0 >= 0;
-    if (m == kChunk) evaluate();
-    while (j >= 0) {
-      j = gather(j, rx, ry, rz);
-      if (++m == kChunk) evaluate();
+  // Most cells have no periodic image in reach: they skip the image shift.
+  auto gather_cells = [&](auto shifted) __attribute__((always_inline)) {
+    double rx = s.r.x(), ry = s.r.y(), rz = s.r.z();
+    for (int c = 0; c < occupied; ++c) {
+      if constexpr (decltype(shifted)::value) {
+        const Reach& k = cells[in_cell[c]];
+        rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
+      }
+      std::int32_t j = first[c];
+      do {
+        j = gather(j, rx, ry, rz);
+        if (++m == kChunk) evaluate();
+      } while (j >= 0);
     }
-  }
+  };
+  if (stencil.shifted) gather_cells(std::true_type{});
+  else gather_cells(std::false_type{});
   evaluate();
   if (partner >= 0) best = {now + dt_best, partner, spheres_[partner].count};
 }

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -98,8 +99,12 @@ class EventLoop final : public Simulation {
     int offset;
     double shift[3];  // of the neighbour's image, as seen from the cell
   };
+  struct Stencil {
+    std::vector<Reach> cells;
+    bool shifted = false;  // some neighbour is a periodic image (else every shift is 0)
+  };
   static int reach_set(bool whole, int dim, int side) { return whole ? 0 : 1 + 2 * dim + (side > 0); }
-  const std::vector<Reach>& reach(int cell, int set) const { return stencils_[cell_class_[cell]][set]; }
+  const Stencil& reach(int cell, int set) const { return stencils_[cell_class_[cell]][set]; }
   template <class F> void for_each_neighbour(int cell, F&& f) const;
 
   // Events.
@@ -144,7 +149,7 @@ class EventLoop final : public Simulation {
   HotVector<std::int32_t> cell_;  // slot -> its cell
   HotVector<std::int32_t> head_, prev_;
   std::vector<std::uint8_t> cell_class_;           // cell -> its stencil class
-  std::vector<Reach> stencils_[64][7];             // class -> reach_set -> cells in reach
+  Stencil stencils_[64][7];                        // class -> reach_set -> cells in reach
   double now_ = 0;
   long origin_ = 0;  // whole cycles removed from every time by rebase()
   CollisionCounts counts_;
