@@ -229,19 +229,26 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
     who[m] = j;
     return b.next;
   };
-  // Most cells have no periodic image in reach: they skip the image shift.
+  // The cells' lists are walked in step, one sphere of every occupied cell per pass, and each
+  // pass lists the cells with more to come without a branch: how many spheres a cell holds is
+  // as random as whether it holds any. Most cells have no periodic image in reach: they skip
+  // the image shift.
   auto gather_cells = [&](auto shifted) __attribute__((always_inline)) {
     double rx = s.r.x(), ry = s.r.y(), rz = s.r.z();
-    for (int c = 0; c < occupied; ++c) {
-      if constexpr (decltype(shifted)::value) {
-        const Reach& k = cells[in_cell[c]];
-        rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
-      }
-      std::int32_t j = first[c];
-      do {
-        j = gather(j, rx, ry, rz);
+    for (int n = occupied; n > 0;) {
+      int more = 0;
+      for (int c = 0; c < n; ++c) {
+        if constexpr (decltype(shifted)::value) {
+          const Reach& k = cells[in_cell[c]];
+          rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
+        }
+        const std::int32_t next = gather(first[c], rx, ry, rz);
         if (++m == kChunk) evaluate();
-      } while (j >= 0);
+        first[more] = next;
+        in_cell[more] = in_cell[c];
+        more += next >= 0;
+      }
+      n = more;
     }
   };
   if (stencil.shifted) gather_cells(std::true_type{});
