@@ -102,7 +102,7 @@ void TimeSeriesWriter::close() {
 namespace {
 
 nlohmann::json estimate_json(const Estimate& e) {
-  return {{"mean", e.mean}, {"error", e.error}, {"cycles", e.count}};
+  return {{"mean", e.mean}, {"error", e.error}, {"cycles", e.count}, {"blocks", e.blocks}, {"resolved", e.resolved}};
 }
 
 nlohmann::json counts_json(const CollisionCounts& c) {

@@ -324,7 +324,7 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
           if (averaged >= 2 * W && averaged % static_cast<long>(W) == 0) {
             const auto E = column("E");
             const Estimate est = blocked_mean(std::span<const double>(E).subspan(averaging_start));
-            finished = est.error < scene.target_error * std::abs(est.mean);
+            finished = est.resolved && est.error < scene.target_error * std::abs(est.mean);
           }
         } else {
           finished = averaged >= 200;

@@ -212,7 +212,7 @@ const std::vector<Key>& keys() {
     k.push_back(real("schedule.min_averaging_cycles", &Scene::min_averaging_cycles, "50", 0, 1e9, false,
                      "with collisions_per_sphere: average at least this many cycles as well"));
     k.push_back(real("schedule.target_error", &Scene::target_error, "0", 0, 1, false,
-                     "average until the relative standard error of E* is below this"));
+                     "average until the relative standard error of E* is below this, and resolved by blocking"));
     k.push_back(real("schedule.max_cycles", &Scene::max_cycles, "1e5", 1, 1e12, false,
                      "cap on equilibration + averaging cycles in the automatic modes"));
     k.push_back(integer("schedule.samples_per_cycle", &Scene::samples_per_cycle, "20", 1, 100000,

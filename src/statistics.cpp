@@ -19,36 +19,63 @@ Estimate naive_mean(std::span<const double> values) {
   return e;
 }
 
+namespace {
+// The 99% quantile of chi^2 with k degrees of freedom (Wilson-Hilferty; within 1% for k >= 1).
+double chi2_quantile_99(int k) {
+  const double z = 2.3263478740408408;  // the standard normal's 99% quantile
+  const double a = 2.0 / (9.0 * k);
+  const double c = 1.0 - a + z * std::sqrt(a);
+  return k * c * c * c;
+}
+}  // namespace
+
+// Blocking (Flyvbjerg and Petersen 1989), with the level chosen by Jonsson's M-test (Phys.
+// Rev. E 98, 043304, 2018): at a level whose blocks are uncorrelated, n (gamma / s^2)^2, with
+// gamma the lag-1 autocovariance and s^2 the variance of its n blocks, is chi^2 with one degree
+// of freedom; so summed over that level and every coarser one it is chi^2 with as many degrees
+// as levels. The first level where that sum stays below its 99% quantile is the plateau.
 Estimate blocked_mean(std::span<const double> values) {
   Estimate result = naive_mean(values);
+  result.blocks = values.size();
   if (values.size() < 16) return result;
   std::vector<double> block(values.begin(), values.end());
   struct Level {
-    double error, error_of_error;
+    double error;
+    double statistic;  // n (gamma / s^2)^2
+    std::size_t blocks;
   };
   std::vector<Level> levels;
   while (block.size() >= 8) {
-    const Estimate e = naive_mean(block);
-    levels.push_back({e.error, e.error / std::sqrt(2.0 * (block.size() - 1))});
-    std::vector<double> next(block.size() / 2);
+    const std::size_t n = block.size();
+    const double mean = naive_mean(block).mean;
+    double ss = 0, lag1 = 0;
+    for (std::size_t k = 0; k < n; ++k) ss += (block[k] - mean) * (block[k] - mean);
+    for (std::size_t k = 0; k + 1 < n; ++k) lag1 += (block[k] - mean) * (block[k + 1] - mean);
+    const double variance = ss / n, gamma = lag1 / n;
+    const double statistic = variance > 0 ? n * (gamma / variance) * (gamma / variance) : 0.0;
+    levels.push_back({std::sqrt(ss / (n * (n - 1.0))), statistic, n});
+    std::vector<double> next(n / 2);
     for (std::size_t k = 0; k < next.size(); ++k) next[k] = 0.5 * (block[2 * k] + block[2 * k + 1]);
     block.swap(next);
   }
-  // Plateau: the first level whose error is not exceeded by the next ones beyond their noise.
-  for (std::size_t k = 0; k + 1 < levels.size(); ++k) {
-    bool plateau = true;
-    for (std::size_t m = k + 1; m < levels.size(); ++m)
-      if (levels[m].error - levels[k].error > levels[m].error_of_error) plateau = false;
-    if (plateau) {
-      result.error = levels[k].error;
-      result.block_level = static_cast<int>(k);
+  const int count = static_cast<int>(levels.size());
+  std::vector<double> tail(count + 1, 0.0);  // tail[j]: the statistics of levels j and coarser, summed
+  for (int j = count - 1; j >= 0; --j) tail[j] = tail[j + 1] + levels[j].statistic;
+  for (int j = 0; j < count; ++j) {
+    if (tail[j] < chi2_quantile_99(count - j)) {
+      result.error = levels[j].error;
+      result.block_level = j;
+      result.blocks = levels[j].blocks;
+      result.resolved = levels[j].blocks >= kResolvedBlocks;
       return result;
     }
   }
+  // Correlated at every level: the series is too short; the largest error is the least wrong.
   auto worst = std::max_element(levels.begin(), levels.end(),
                                 [](const Level& a, const Level& b) { return a.error < b.error; });
   result.error = worst->error;
   result.block_level = static_cast<int>(worst - levels.begin());
+  result.blocks = worst->blocks;
   return result;
 }
 

@@ -24,6 +24,7 @@ TEST_CASE("blocking recovers the standard error of an AR(1) series", "[statistic
     for (auto& e : x) e = v = phi * v + rng.normal();
     const Estimate est = blocked_mean(x);
     sum += est.error;
+    CHECK(est.resolved);  // correlation time ~19 values against 65536
     // The naive error underestimates by sqrt((1 + phi)/(1 - phi)) ~ 4.4.
     CHECK(naive_mean(x).error < 0.3 * expected);
   }
@@ -46,4 +47,28 @@ TEST_CASE("the drift test and the settling time", "[statistics]") {
   const std::size_t settle = settle_index(relax, 10, 0.0, 0.05);
   CHECK(settle > 140);
   CHECK(settle < 150);
+}
+
+TEST_CASE("an error is resolved only when blocking finds its plateau with enough blocks", "[statistics]") {
+  // White noise of 4096 values: the plateau is the first level (4096 blocks).
+  Rng rng(7);
+  std::vector<double> white(4096);
+  for (auto& e : white) e = rng.normal();
+  const Estimate w = blocked_mean(white);
+  CHECK(w.resolved);
+  CHECK(w.blocks >= kResolvedBlocks);
+  // AR(1) with phi = 0.999: correlation time ~2000 values, as long as half the series, so no
+  // level with 32 blocks (128 values each) can have reached the plateau.
+  std::vector<double> slow(4096);
+  double v = 0;
+  for (auto& e : slow) e = v = 0.999 * v + rng.normal();
+  const Estimate s = blocked_mean(slow);
+  CHECK_FALSE(s.resolved);
+  // The true error of that mean is sigma sqrt((1 + phi) / ((1 - phi) n)) / sqrt(1 - phi^2) ~ 15.6;
+  // whatever blocking reports falls short of it, which is why it is flagged.
+  CHECK(s.error < 15.6);
+  // Too short for any blocking: the naive error, unresolved.
+  const Estimate tiny = blocked_mean(std::vector<double>(white.begin(), white.begin() + 10));
+  CHECK_FALSE(tiny.resolved);
+  CHECK(tiny.blocks == 10);
 }

@@ -10,12 +10,19 @@ struct Estimate {
   double mean = 0;
   double error = 0;      // standard error of the mean
   std::size_t count = 0; // values averaged
-  int block_level = 0;   // blocking transformations applied before the plateau
+  int block_level = 0;   // blocking transformations applied before the plateau (or the largest error)
+  std::size_t blocks = 0;  // blocks at that level
+  // The plateau was found with at least kResolvedBlocks blocks: the error is itself known to
+  // about 13% and the series is long against its correlation time. If not, the error is a
+  // lower bound at best, and is reported as such.
+  bool resolved = false;
 };
+inline constexpr std::size_t kResolvedBlocks = 32;
 
-// Flyvbjerg-Petersen blocking: the standard error is read at the first blocking level where
-// it stops growing (within its own uncertainty); too short a series falls back to the largest
-// estimate over the levels that still have at least 8 blocks.
+// Flyvbjerg-Petersen blocking down to 8 blocks, the level chosen by Jonsson's M-test (the first
+// level from which on the blocks' lag-1 autocorrelations are consistent with none, at 1%);
+// when no level passes, the largest error over the levels. Fewer than 16 values get the naive
+// error. Only a plateau with kResolvedBlocks blocks or more counts as resolved.
 Estimate blocked_mean(std::span<const double> values);
 
 // Plain mean and naive standard error (uncorrelated values).

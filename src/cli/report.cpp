@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 #include <fmt/format.h>
 
@@ -13,14 +14,26 @@ std::string format_estimate(const Estimate& e) {
   if (!std::isfinite(e.mean)) return "n/a";
   if (!(e.error > 0)) return fmt::format("{:.6g}", e.mean);
   const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(e.error))));
-  return fmt::format("{:.{}f} ± {:.{}f}", e.mean, decimals, e.error, decimals);
+  return fmt::format("{:.{}f} ± {:.{}f}{}", e.mean, decimals, e.error, decimals, e.resolved ? "" : "*");
 }
+
+const char* const kUnresolvedNote =
+    "* error not resolved: blocking found no plateau with at least 32 blocks, so the run is short against "
+    "its correlation time and the error is probably too small; average longer";
 
 namespace {
 std::string mean_or_dash(const RunResult& r, const std::string& key) {
   if (!r.steady) return "—";
   auto it = r.means.find(key);
   return it == r.means.end() ? "—" : format_estimate(it->second);
+}
+bool unresolved(const RunResult& r, std::initializer_list<const char*> keys) {
+  if (!r.steady) return false;
+  for (const char* k : keys) {
+    auto it = r.means.find(k);
+    if (it != r.means.end() && !it->second.resolved && it->second.error > 0) return true;
+  }
+  return false;
 }
 }  // namespace
 
@@ -43,6 +56,7 @@ std::string run_report(const RunResult& r) {
                              {"Gamma", "Gamma"}, {"E_rot*", "E_rot"}, {"E_rx*", "E_rx"}, {"E_ry*", "E_ry"},
                              {"E_rz*", "E_rz"}, {"Gamma_rot", "Gamma_rot"}, {"E_rot/E_tr", "rot_over_trans"},
                              {"Z (virial)", "Z_virial"}};
+    bool any_unresolved = false;
     for (const auto& row : rows) {
       auto it = r.means.find(row[1]);
       if (it == r.means.end()) continue;
@@ -51,7 +65,9 @@ std::string run_report(const RunResult& r) {
       if (rotational && !s.rough()) continue;
       if (std::string(row[1]) == "Z_virial" && s.law != ShakerLaw::None) continue;
       out += fmt::format("  {:<11} {}\n", row[0], format_estimate(it->second));
+      any_unresolved = any_unresolved || (!it->second.resolved && it->second.error > 0);
     }
+    if (any_unresolved) out += fmt::format("  {}\n", kUnresolvedNote);
     const auto th = theory_predictions(s);
     if (!th.is_null())
       for (const char* m : {"paper", "balance"})
@@ -82,20 +98,28 @@ std::string sweep_csv(const std::vector<SweepRow>& rows) {
   if (rough) out += "beta,beta_w,";
   out += "E,E_err,T,T_err,E_xx,E_xx_err,E_yy,E_yy_err,E_zz,E_zz_err,Gamma,Gamma_err,";
   if (rough) out += "E_rot,E_rot_err,Gamma_rot,Gamma_rot_err,rot_over_trans,rot_over_trans_err,";
-  out += "pair_collisions,collisions_per_sphere,cycles,wall_seconds,status\n";
+  out += "pair_collisions,collisions_per_sphere,cycles,wall_seconds,status,unresolved_errors\n";
   for (const auto& row : rows) {
     const RunResult& r = row.result;
     out += fmt::format("{},{},{},{},{}", row.label, r.scene.n, r.scene.amplitude(), r.scene.rho, r.scene.restitution.eps);
     if (rough) out += fmt::format(",{},{}", r.scene.restitution.beta, r.scene.restitution.beta_w);
     std::vector<const char*> keys = {"E", "T", "E_xx", "E_yy", "E_zz", "Gamma"};
     if (rough) keys.insert(keys.end(), {"E_rot", "Gamma_rot", "rot_over_trans"});
+    std::string unresolved_keys;  // the errors that blocking did not resolve, ';'-separated
     for (const char* k : keys) {
       auto it = r.means.find(k);
-      if (r.steady && it != r.means.end()) out += fmt::format(",{:.10g},{:.3g}", it->second.mean, it->second.error);
-      else out += ",,";
+      if (r.steady && it != r.means.end()) {
+        out += fmt::format(",{:.10g},{:.3g}", it->second.mean, it->second.error);
+        if (!it->second.resolved && it->second.error > 0) {
+          if (!unresolved_keys.empty()) unresolved_keys += ';';
+          unresolved_keys += k;
+        }
+      } else {
+        out += ",,";
+      }
     }
-    out += fmt::format(",{},{:.1f},{},{:.2f},{}\n", r.counts.pair, 2.0 * r.counts_averaging.pair / r.scene.n,
-                       r.cycles_total, r.wall_seconds, r.status);
+    out += fmt::format(",{},{:.1f},{},{:.2f},{},{}\n", r.counts.pair, 2.0 * r.counts_averaging.pair / r.scene.n,
+                       r.cycles_total, r.wall_seconds, r.status, unresolved_keys);
   }
   return out;
 }
@@ -133,6 +157,10 @@ std::string sweep_markdown(const std::vector<SweepRow>& rows, const std::string&
                        2.0 * r.counts_averaging.pair / r.scene.n, r.equilibration_cycles, r.averaging_cycles,
                        r.wall_seconds, r.status);
   }
+  const bool any_unresolved = std::any_of(rows.begin(), rows.end(), [](const SweepRow& row) {
+    return unresolved(row.result, {"E", "T", "E_xx", "E_yy", "E_zz", "Gamma", "E_com_xx", "E_rot", "Gamma_rot", "rot_over_trans"});
+  });
+  if (any_unresolved) out += fmt::format("\n{}.\n", kUnresolvedNote);
   return out;
 }
 

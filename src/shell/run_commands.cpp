@@ -70,8 +70,9 @@ void status(Context& c, const Words& w) {
   auto row = [&](const char* name, const std::vector<double>& v) {
     const Estimate e = blocked_mean(v);
     const bool drifting = v.size() >= 16 && !halves_agree(v, 4.0);
-    c.out << fmt::format("  {:<7} {}{}\n", name, format_estimate(e.mean, e.error),
-                         drifting ? "   (drifting: the two halves disagree)" : "");
+    const char* note = drifting ? "   (drifting: the two halves disagree)"
+                       : (!e.resolved && e.error > 0) ? "   (error not resolved: run more cycles)" : "";
+    c.out << fmt::format("  {:<7} {}{}\n", name, format_estimate(e.mean, e.error), note);
   };
   row("E*", column([](const CycleMeans& m) { return m.energy; }));
   row("Gamma", column([](const CycleMeans& m) { return m.gamma; }));
