@@ -53,6 +53,8 @@ expect_shaker(sweep_needs_sweep_command 1 "" "is a sweep of 2 points: use `shake
 expect_shaker(unwritable_out 1 "" "output\\.dir: cannot write to '/proc/shaker'" run ${data}/tiny_sweep.toml --set system.rho=0.2 --out /proc/shaker)
 expect_shaker(no_subcommand 106 "" "" )
 expect_shaker(sweep_two_points 0 "\\| rho=0\\.2 \\|.*\\| rho=0\\.4 \\|" "\\[2/2\\]" sweep ${data}/tiny_sweep.toml -j 2 --out sweep-test)
+add_test(NAME "cli: sweep_table_keeps_what_follows_its_marker"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check-sweep-table.sh $<TARGET_FILE:shaker> ${data})
 
 # Pictures from the command line (DISPLAY unset): `shaker render` on a stored run, `shaker
 # figure`, and bad input to both giving a message and a non-zero exit.
