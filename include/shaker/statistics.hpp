@@ -16,6 +16,7 @@ struct Estimate {
   // about 13% and the series is long against its correlation time. If not, the error is a
   // lower bound at best, and is reported as such.
   bool resolved = false;
+  bool flagged() const { return error > 0 && !resolved; }  // an error to mark as not resolved
 };
 inline constexpr std::size_t kResolvedBlocks = 32;
 

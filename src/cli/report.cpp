@@ -14,12 +14,13 @@ std::string format_estimate(const Estimate& e) {
   if (!std::isfinite(e.mean)) return "n/a";
   if (!(e.error > 0)) return fmt::format("{:.6g}", e.mean);
   const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(e.error))));
-  return fmt::format("{:.{}f} ± {:.{}f}{}", e.mean, decimals, e.error, decimals, e.resolved ? "" : "*");
+  return fmt::format("{:.{}f} ± {:.{}f}{}", e.mean, decimals, e.error, decimals, e.flagged() ? "*" : "");
 }
 
-const char* const kUnresolvedNote =
-    "* error not resolved: blocking found no plateau with at least 32 blocks, so the run is short against "
-    "its correlation time and the error is probably too small; average longer";
+const std::string kUnresolvedNote = fmt::format(
+    "* error not resolved: blocking found no plateau with at least {} blocks, so the run is short against "
+    "its correlation time and the error is probably too small; average longer",
+    kResolvedBlocks);
 
 namespace {
 std::string mean_or_dash(const RunResult& r, const std::string& key) {
@@ -31,7 +32,7 @@ bool unresolved(const RunResult& r, std::initializer_list<const char*> keys) {
   if (!r.steady) return false;
   for (const char* k : keys) {
     auto it = r.means.find(k);
-    if (it != r.means.end() && !it->second.resolved && it->second.error > 0) return true;
+    if (it != r.means.end() && it->second.flagged()) return true;
   }
   return false;
 }
@@ -65,7 +66,7 @@ std::string run_report(const RunResult& r) {
       if (rotational && !s.rough()) continue;
       if (std::string(row[1]) == "Z_virial" && s.law != ShakerLaw::None) continue;
       out += fmt::format("  {:<11} {}\n", row[0], format_estimate(it->second));
-      any_unresolved = any_unresolved || (!it->second.resolved && it->second.error > 0);
+      any_unresolved = any_unresolved || it->second.flagged();
     }
     if (any_unresolved) out += fmt::format("  {}\n", kUnresolvedNote);
     const auto th = theory_predictions(s);
@@ -110,7 +111,7 @@ std::string sweep_csv(const std::vector<SweepRow>& rows) {
       auto it = r.means.find(k);
       if (r.steady && it != r.means.end()) {
         out += fmt::format(",{:.10g},{:.3g}", it->second.mean, it->second.error);
-        if (!it->second.resolved && it->second.error > 0) {
+        if (it->second.flagged()) {
           if (!unresolved_keys.empty()) unresolved_keys += ';';
           unresolved_keys += k;
         }

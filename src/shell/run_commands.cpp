@@ -71,7 +71,7 @@ void status(Context& c, const Words& w) {
     const Estimate e = blocked_mean(v);
     const bool drifting = v.size() >= 16 && !halves_agree(v, 4.0);
     const char* note = drifting ? "   (drifting: the two halves disagree)"
-                       : (!e.resolved && e.error > 0) ? "   (error not resolved: run more cycles)" : "";
+                       : e.flagged() ? "   (error not resolved: run more cycles)" : "";
     c.out << fmt::format("  {:<7} {}{}\n", name, format_estimate(e.mean, e.error), note);
   };
   row("E*", column([](const CycleMeans& m) { return m.energy; }));
