@@ -25,6 +25,9 @@
 
 namespace {
 
+// `sweep --table` replaces what is above this line of the file and keeps what follows it.
+const char* const kTableMarker = "<!-- shaker sweep --table rewrites what is above this line and keeps what follows -->";
+
 std::atomic<bool> stop_requested{false};
 void on_signal(int) { stop_requested = true; }
 
@@ -135,11 +138,10 @@ int sweep_command(const RunOptions& o, int jobs, const std::string& table) {
         o.scene, jobs, table, o.sets.empty() ? "" : " with --set " + fmt::format("{}", fmt::join(o.sets, " --set ")),
         shaker::version, points.size(), total, std::thread::hardware_concurrency());
     // What a person wrote below the marker survives the rewrite; the table above it is replaced.
-    const std::string marker = "<!-- shaker sweep --table rewrites what is above this line and keeps what follows -->";
     std::string kept;
     if (std::ifstream old(table); old) {
       const std::string text((std::istreambuf_iterator<char>(old)), std::istreambuf_iterator<char>());
-      if (const auto at = text.find(marker); at != std::string::npos) kept = "\n" + text.substr(at);
+      if (const auto at = text.find(kTableMarker); at != std::string::npos) kept = "\n" + text.substr(at);
     }
     shaker::write_file_atomic(table, header + md + kept);
   }
@@ -190,8 +192,10 @@ int main(int argc, char** argv) {
   auto* sweep = app.add_subcommand("sweep", "run every point of a scene whose keys hold lists; write one combined table");
   add_run_options(sweep, sweep_opts);
   sweep->add_option("-j,--jobs", jobs, "points run at once")->check(CLI::Range(1, 256));
-  sweep->add_option("--table", table, "also write the Markdown table to this file (e.g. docs/results/table1.md), keeping whatever follows a line "
-                 "'<!-- shaker sweep --table rewrites what is above this line and keeps what follows -->' in it");
+  sweep->add_option("--table", table,
+                    fmt::format("also write the Markdown table to this file (e.g. docs/results/table1.md), keeping "
+                                "whatever follows a line '{}' in it",
+                                kTableMarker));
 
   bool markdown = false;
   auto* keys = app.add_subcommand("keys", "list every scene key with its type, default and meaning");
