@@ -197,13 +197,13 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
   // overlap instead of queueing one behind the other; the occupied cells are listed without a
   // branch (about half are empty, at random, which a branch predictor would lose).
   std::int32_t first[27];
-  std::uint8_t in_cell[27];
+  std::uint8_t slot[27];  // each listed cell's place in the stencil
   int occupied = 0;
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const std::int32_t j = head_[cell + cells[k].offset];
     __builtin_prefetch(&spheres_[std::max(j, 0)]);
     first[occupied] = j;
-    in_cell[occupied] = static_cast<std::uint8_t>(k);
+    slot[occupied] = static_cast<std::uint8_t>(k);
     occupied += j >= 0;
   }
   constexpr int kChunk = 32;
@@ -239,13 +239,13 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
       int more = 0;
       for (int c = 0; c < n; ++c) {
         if constexpr (decltype(shifted)::value) {
-          const Reach& k = cells[in_cell[c]];
+          const Reach& k = cells[slot[c]];
           rx = s.r.x() - k.shift[0], ry = s.r.y() - k.shift[1], rz = s.r.z() - k.shift[2];
         }
         const std::int32_t next = gather(first[c], rx, ry, rz);
         if (++m == kChunk) evaluate();
         first[more] = next;
-        in_cell[more] = in_cell[c];
+        slot[more] = slot[c];
         more += next >= 0;
       }
       n = more;
