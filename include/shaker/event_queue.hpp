@@ -27,20 +27,16 @@ class EventQueue {
     std::size_t b = 16;
     while (b < n) b *= 2;
     buckets_ = b;
-    time_.assign(n, kInf);
-    where_.assign(n, kOverflow);
-    next_.resize(n);
-    prev_.resize(n);
+    node_.assign(n, Node{});
     head_.assign(buckets_ + 1, kNone);
     heap_.clear();
-    heap_slot_.assign(n, kNone);
     cur_ = 0;
     year_ = false;  // w unknown: everything waits in the overflow list until the first top
     for (std::uint32_t i = 0; i < n; ++i) push_list(i, kOverflow);
   }
   std::uint32_t top() { return settle() ? heap_[0].id : 0; }
   double top_time() { return settle() ? heap_[0].time : kInf; }
-  double time(std::uint32_t i) const { return time_[i]; }
+  double time(std::uint32_t i) const { return node_[i].time; }
   // After top(): the id most likely to come next (the earlier child of the top), or the top
   // itself when the current bucket holds nothing else. For prefetching only.
   std::uint32_t runner_up() const {
@@ -50,8 +46,9 @@ class EventQueue {
   }
   // Checkpoints: every id's event time, in id order; import refuses anything else.
   void export_to(std::vector<double>& times, std::vector<std::uint32_t>& ids) const {
-    times.assign(time_.begin(), time_.end());
-    ids.resize(time_.size());
+    times.resize(node_.size());
+    for (std::size_t i = 0; i < node_.size(); ++i) times[i] = node_[i].time;
+    ids.resize(node_.size());
     for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = i;
   }
   bool import_from(const std::vector<double>& times, const std::vector<std::uint32_t>& ids) {
@@ -65,23 +62,23 @@ class EventQueue {
   }
   void update(std::uint32_t i, double t) {
     const std::uint32_t to = bucket_of(t);
-    if (where_[i] == kHeap && to <= cur_) {  // stays in the current bucket: re-sift in place
-      const std::uint32_t k = heap_slot_[i];
-      const double old = time_[i];
-      time_[i] = heap_[k].time = t;
+    if (node_[i].where == kHeap && to <= cur_) {  // stays in the current bucket: re-sift in place
+      const std::uint32_t k = node_[i].heap_slot;
+      const double old = node_[i].time;
+      node_[i].time = heap_[k].time = t;
       if (t < old) sift_up(k);
       else sift_down(k);
       return;
     }
     remove(i);
-    time_[i] = t;
+    node_[i].time = t;
     insert(i, to);
   }
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   static constexpr std::uint32_t kNone = 0xffffffffu;
-  static constexpr std::uint32_t kHeap = 0xfffffffeu;  // where_: in the current bucket's heap
+  static constexpr std::uint32_t kHeap = 0xfffffffeu;  // where: in the current bucket's heap
   static constexpr std::uint32_t kOverflow = 0xfffffffdu;
   struct Entry {
     double time;
@@ -97,24 +94,24 @@ class EventQueue {
   }
   void insert(std::uint32_t i, std::uint32_t to) {
     if (to != kOverflow && to <= cur_) {
-      where_[i] = kHeap;
-      heap_.push_back({time_[i], i});
-      heap_slot_[i] = static_cast<std::uint32_t>(heap_.size() - 1);
+      node_[i].where = kHeap;
+      heap_.push_back({node_[i].time, i});
+      node_[i].heap_slot = static_cast<std::uint32_t>(heap_.size() - 1);
       sift_up(heap_.size() - 1);
     } else {
       push_list(i, to);
     }
   }
   void remove(std::uint32_t i) {
-    if (where_[i] != kHeap) {
-      const std::uint32_t list = where_[i] == kOverflow ? static_cast<std::uint32_t>(buckets_) : where_[i];
-      if (prev_[i] != kNone) next_[prev_[i]] = next_[i];
-      else head_[list] = next_[i];
-      if (next_[i] != kNone) prev_[next_[i]] = prev_[i];
+    if (node_[i].where != kHeap) {
+      const std::uint32_t list = node_[i].where == kOverflow ? static_cast<std::uint32_t>(buckets_) : node_[i].where;
+      if (node_[i].prev != kNone) node_[node_[i].prev].next = node_[i].next;
+      else head_[list] = node_[i].next;
+      if (node_[i].next != kNone) node_[node_[i].next].prev = node_[i].prev;
       return;
     }
-    const std::size_t k = heap_slot_[i];
-    heap_slot_[i] = kNone;
+    const std::size_t k = node_[i].heap_slot;
+    node_[i].heap_slot = kNone;
     const Entry last = heap_.back();
     heap_.pop_back();
     if (k == heap_.size()) return;
@@ -123,11 +120,11 @@ class EventQueue {
     else sift_down(k);
   }
   void push_list(std::uint32_t i, std::uint32_t to) {
-    where_[i] = to;
+    node_[i].where = to;
     const std::uint32_t list = to == kOverflow ? static_cast<std::uint32_t>(buckets_) : to;
-    prev_[i] = kNone;
-    next_[i] = head_[list];
-    if (next_[i] != kNone) prev_[next_[i]] = i;
+    node_[i].prev = kNone;
+    node_[i].next = head_[list];
+    if (node_[i].next != kNone) node_[node_[i].next].prev = i;
     head_[list] = i;
   }
   // Makes the heap hold the earliest events; false if there are none (all infinite).
@@ -136,7 +133,7 @@ class EventQueue {
       if (year_ && cur_ + 1 < buckets_) {
         ++cur_;
         for (std::uint32_t i = head_[cur_]; i != kNone;) {
-          const std::uint32_t after = next_[i];
+          const std::uint32_t after = node_[i].next;
           insert(i, cur_);
           i = after;
         }
@@ -152,10 +149,10 @@ class EventQueue {
     const std::uint32_t overflow = static_cast<std::uint32_t>(buckets_);
     deltas_.clear();
     double t_min = kInf;
-    for (std::uint32_t i = head_[overflow]; i != kNone; i = next_[i]) t_min = std::min(t_min, time_[i]);
+    for (std::uint32_t i = head_[overflow]; i != kNone; i = node_[i].next) t_min = std::min(t_min, node_[i].time);
     if (t_min == kInf) return false;
-    for (std::uint32_t i = head_[overflow]; i != kNone; i = next_[i])
-      if (time_[i] < kInf) deltas_.push_back(time_[i] - t_min);
+    for (std::uint32_t i = head_[overflow]; i != kNone; i = node_[i].next)
+      if (node_[i].time < kInf) deltas_.push_back(node_[i].time - t_min);
     auto median = deltas_.begin() + deltas_.size() / 2;
     std::nth_element(deltas_.begin(), median, deltas_.end());
     double w = 4.0 * *median / static_cast<double>(buckets_);
@@ -167,8 +164,8 @@ class EventQueue {
     std::uint32_t i = head_[overflow];
     head_[overflow] = kNone;
     while (i != kNone) {
-      const std::uint32_t after = next_[i];
-      insert(i, bucket_of(time_[i]));
+      const std::uint32_t after = node_[i].next;
+      insert(i, bucket_of(node_[i].time));
       i = after;
     }
     return true;
@@ -178,7 +175,7 @@ class EventQueue {
   static bool less(const Entry& a, const Entry& b) { return a.time < b.time || (a.time == b.time && a.id < b.id); }
   void place(std::size_t k, const Entry& e) {
     heap_[k] = e;
-    heap_slot_[e.id] = static_cast<std::uint32_t>(k);
+    node_[e.id].heap_slot = static_cast<std::uint32_t>(k);
   }
   void sift_up(std::size_t k) {
     const Entry e = heap_[k];
@@ -205,12 +202,17 @@ class EventQueue {
   }
 
   std::size_t buckets_ = 16;
-  HotVector<double> time_;                // id -> event time
-  HotVector<std::uint32_t> where_;        // id -> bucket, kHeap or kOverflow
-  HotVector<std::uint32_t> next_, prev_;  // the bucket and overflow lists, by id
+  // Everything the queue keeps of one id, together: an update reads one cache line for it
+  // (it read five, one from each of five arrays, when they were apart).
+  struct alignas(32) Node {
+    double time = kInf;                // the event time
+    std::uint32_t where = kOverflow;   // its bucket, kHeap or kOverflow
+    std::uint32_t next = kNone, prev = kNone;  // its neighbours in that bucket's or the overflow list
+    std::uint32_t heap_slot = kNone;   // its heap position, when in the heap
+  };
+  HotVector<Node> node_;                  // by id
   HotVector<std::uint32_t> head_;         // bucket -> first id; the last one is the overflow
   std::vector<Entry> heap_;                 // the current bucket, heap order
-  HotVector<std::uint32_t> heap_slot_;    // id -> heap position
   std::vector<double> deltas_;              // scratch for new_year()
   std::uint32_t cur_ = 0;
   bool year_ = false;
