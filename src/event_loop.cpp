@@ -28,8 +28,7 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const InitialState& state
   }
   if (config.wall_rule == WallRule::Paper) last_offgoing_.assign(n, 0);
   if (config.tc > 0) last_pair_time_.assign(n, -kInf);
-  bounds_.assign(n, Boundary{});
-  pairs_.assign(n, PairEvent{});
+  predicted_.assign(n, Predictions{});
   id_.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) id_[i] = i;
   build_cells();
@@ -170,10 +169,10 @@ void EventLoop<Rule>::predict_boundary(std::uint32_t i) {
       best.side = static_cast<std::int8_t>(e.side);
     }
   }
-  bounds_[i] = best;
+  predicted_[i].boundary = best;
 }
 
-// Pair contacts of i with the spheres of the given cells, kept if earlier than pairs_[i]:
+// Pair contacts of i with the spheres of the given cells, kept if earlier than predicted_[i].pair:
 // the hot loop, on locals, written out in components (Eigen's expression templates cost ~3x
 // here). i's position is imaged instead of each partner's. Whether a pair approaches, and then
 // whether it meets, are coin flips that a branch predictor loses about half the time, so the
@@ -183,7 +182,7 @@ template <class Rule>
 __attribute__((target_clones("default", "arch=x86-64-v3")))
 void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, int side) {
   const Sphere& s = spheres_[i];
-  PairEvent& best = pairs_[i];
+  PairEvent& best = predicted_[i].pair;
   const double now = now_;
   const double vix = s.v.x(), viy = s.v.y(), viz = s.v.z();
   const double speed = std::abs(vix) + std::abs(viy) + std::abs(viz);  // scale for touching pairs
@@ -276,11 +275,10 @@ void EventLoop<Rule>::run_until(double t_abs) {
     {  // the next event's sphere and predictions start coming while this one is done
       const std::uint32_t after = queue_.runner_up();
       __builtin_prefetch(&spheres_[after]);
-      __builtin_prefetch(&pairs_[after]);
-      __builtin_prefetch(&bounds_[after]);
+      __builtin_prefetch(&predicted_[after]);
     }
-    const PairEvent& p = pairs_[i];
-    if (p.time <= bounds_[i].time) {
+    const PairEvent& p = predicted_[i].pair;
+    if (p.time <= predicted_[i].boundary.time) {
       if (p.partner >= 0 && spheres_[p.partner].count == p.partner_count) {
         collide_pair(i, static_cast<std::uint32_t>(p.partner));
       } else {
@@ -290,10 +288,10 @@ void EventLoop<Rule>::run_until(double t_abs) {
         rescan_pairs(i);
         schedule(i);
       }
-    } else if (bounds_[i].kind == kWall) {
-      collide_wall(i, bounds_[i].dim, bounds_[i].side);
+    } else if (predicted_[i].boundary.kind == kWall) {
+      collide_wall(i, predicted_[i].boundary.dim, predicted_[i].boundary.side);
     } else {
-      cross_cell(i, bounds_[i].dim, bounds_[i].side);
+      cross_cell(i, predicted_[i].boundary.dim, predicted_[i].boundary.side);
     }
     if (++events_since_reorder_ > kReorderEventsPerSphere * spheres_.size()) reorder();
     // Inelastic collapse: events pile up at one instant, or on a few spheres.
@@ -417,7 +415,7 @@ void EventLoop<Rule>::cross_cell(std::uint32_t i, int dim, int side) {
   link(i, cell_index(c));
   ++counts_.cell_crossings;
   predict_boundary(i);
-  const PairEvent& p = pairs_[i];
+  const PairEvent& p = predicted_[i].pair;
   const bool valid = p.partner < 0 || spheres_[p.partner].count == p.partner_count;
   if (valid) {
     scan_pairs(i, false, dim, side);

@@ -117,10 +117,12 @@ class EventLoop final : public Simulation {
   // Pair contacts with the 27 surrounding cells, or only the face (dim, side) just entered.
   void scan_pairs(std::uint32_t i, bool whole_stencil, int dim = 0, int side = 0);
   void rescan_pairs(std::uint32_t i) {  // forget the pair prediction and look at all 27 cells
-    pairs_[i] = PairEvent{};
+    predicted_[i].pair = PairEvent{};
     scan_pairs(i, true);
   }
-  void schedule(std::uint32_t i) { queue_.update(i, std::min(bounds_[i].time, pairs_[i].time)); }
+  void schedule(std::uint32_t i) {
+    queue_.update(i, std::min(predicted_[i].boundary.time, predicted_[i].pair.time));
+  }
   void collide_pair(std::uint32_t i, std::uint32_t j);
   void collide_wall(std::uint32_t i, int dim, int side);
   void cross_cell(std::uint32_t i, int dim, int side);
@@ -139,8 +141,11 @@ class EventLoop final : public Simulation {
   HotVector<Sphere> spheres_;          // in cell order (see reorder()), not in id order
   std::vector<std::uint32_t> id_;        // slot -> the sphere's id (its index in the scene)
   std::vector<Vec3> spin_;               // angular velocities, rough spheres only
-  HotVector<Boundary> bounds_;
-  HotVector<PairEvent> pairs_;
+  struct alignas(32) Predictions {  // both of a sphere's, together: an event reads both
+    Boundary boundary;
+    PairEvent pair;
+  };
+  HotVector<Predictions> predicted_;
   std::vector<double> last_pair_time_;      // TC model only: time of each sphere's last pair collision
   std::vector<std::int8_t> last_offgoing_;  // paper wall rule: x-wall side of the last hit if off-going
   EventQueue queue_;

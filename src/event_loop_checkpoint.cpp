@@ -49,11 +49,13 @@ void EventLoop<Rule>::save(CheckpointWriter& out, const std::string& group) cons
     count.push_back(s.count);
     cell.push_back(cell_[i]);
     next.push_back(s.next);
-    bound_time.push_back(bounds_[i].time);
-    bound.insert(bound.end(), {static_cast<std::int8_t>(bounds_[i].kind), bounds_[i].dim, bounds_[i].side});
-    pair_time.push_back(pairs_[i].time);
-    partner.push_back(pairs_[i].partner);
-    partner_count.push_back(pairs_[i].partner_count);
+    const Boundary& b = predicted_[i].boundary;
+    const PairEvent& p = predicted_[i].pair;
+    bound_time.push_back(b.time);
+    bound.insert(bound.end(), {static_cast<std::int8_t>(b.kind), b.dim, b.side});
+    pair_time.push_back(p.time);
+    partner.push_back(p.partner);
+    partner_count.push_back(p.partner_count);
   }
   out.put(g + "r", flatten(r));
   out.put(g + "v", flatten(v));
@@ -141,15 +143,14 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
   const auto pair_time = in.get<double>(g + "pair_time", n);
   const auto partner = in.get<std::int32_t>(g + "partner", n);
   const auto partner_count = in.get<std::uint32_t>(g + "partner_count", n);
-  bounds_.resize(n);
-  pairs_.resize(n);
+  predicted_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (bound[3 * i] != kWall && bound[3 * i] != kCell) bad("boundary", "unknown event kind");
     if (bound[3 * i + 1] < 0 || bound[3 * i + 1] > 2 || std::abs(bound[3 * i + 2]) > 1) bad("boundary", "no such face");
-    bounds_[i] = {bound_time[i], static_cast<Kind>(bound[3 * i]), bound[3 * i + 1], bound[3 * i + 2]};
+    predicted_[i].boundary = {bound_time[i], static_cast<Kind>(bound[3 * i]), bound[3 * i + 1], bound[3 * i + 2]};
     if (partner[i] < -1 || partner[i] >= static_cast<std::int32_t>(n) || partner[i] == static_cast<std::int32_t>(i))
       bad("partner", "no such sphere");
-    pairs_[i] = {pair_time[i], partner[i], partner_count[i]};
+    predicted_[i].pair = {pair_time[i], partner[i], partner_count[i]};
     if (std::isnan(bound_time[i]) || std::isnan(pair_time[i])) bad("pair_time", "an event time is NaN");
   }
   last_pair_time_ = in.get<double>(g + "last_pair_time", config.tc > 0 ? n : 0);
@@ -181,7 +182,8 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
   const auto heap_id = in.get<std::uint32_t>(g + "heap_id", n);
   if (!queue_.import_from(heap_time, heap_id)) bad("heap_id", "not a valid event queue");
   for (std::uint32_t i = 0; i < n; ++i)
-    if (queue_.time(i) != std::min(bounds_[i].time, pairs_[i].time)) bad("heap_time", "disagrees with the predictions");
+    if (queue_.time(i) != std::min(predicted_[i].boundary.time, predicted_[i].pair.time))
+      bad("heap_time", "disagrees with the predictions");
 
   const auto counters = in.get<std::uint64_t>(g + "event_counters", 3);
   events_since_reorder_ = counters[0];
