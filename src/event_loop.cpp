@@ -39,7 +39,6 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const InitialState& state
 template <class Rule>
 void EventLoop<Rule>::build_cells() {
   build_grid();
-  cell_.assign(spheres_.size(), 0);
   prev_.assign(spheres_.size(), -1);
   const double X = box_.X(now_);
   for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
@@ -123,7 +122,8 @@ int EventLoop<Rule>::cell_of(const Vec3& p) const {
 
 template <class Rule>
 void EventLoop<Rule>::link(std::uint32_t i, int cell) {
-  cell_[i] = cell;
+  predicted_[i].boundary.cell = cell;
+  predicted_[i].boundary.cell_class = cell_class_[cell];
   prev_[i] = -1;
   spheres_[i].next = head_[cell];
   if (head_[cell] >= 0) prev_[head_[cell]] = static_cast<std::int32_t>(i);
@@ -134,16 +134,16 @@ template <class Rule>
 void EventLoop<Rule>::unlink(std::uint32_t i) {
   const std::int32_t next = spheres_[i].next;
   if (prev_[i] >= 0) spheres_[prev_[i]].next = next;
-  else head_[cell_[i]] = next;
+  else head_[cell(i)] = next;
   if (next >= 0) prev_[next] = prev_[i];
 }
 
-// Calls f(j, shift) for every sphere j in the 27 cells around `cell`.
+// Calls f(j, shift) for every sphere j in the 27 cells around sphere i's.
 template <class Rule>
 template <class F>
-void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
-  for (const Reach& k : reach(cell, 0).cells)
-    for (int j = head_[cell + k.offset]; j >= 0; j = spheres_[j].next) f(j, Vec3(k.shift[0], k.shift[1], k.shift[2]));
+void EventLoop<Rule>::for_each_neighbour(std::uint32_t i, F&& f) const {
+  for (const Reach& k : reach(i, 0).cells)
+    for (int j = head_[cell(i) + k.offset]; j >= 0; j = spheres_[j].next) f(j, Vec3(k.shift[0], k.shift[1], k.shift[2]));
 }
 
 // The next wall contact or cell crossing: per axis, the exit from the cell's interval (whose
@@ -151,8 +151,11 @@ void EventLoop<Rule>::for_each_neighbour(int cell, F&& f) const {
 template <class Rule>
 void EventLoop<Rule>::predict_boundary(std::uint32_t i) {
   const Sphere& s = spheres_[i];
-  Boundary best;
-  const auto c = cell_coords(cell_[i]);
+  Boundary best = predicted_[i].boundary;  // the same cell; the exit found afresh
+  best.time = kInf;
+  best.kind = kCell;
+  best.dim = best.side = 0;
+  const auto c = cell_coords(best.cell);
   const double X = box_.X(now_);
   for (int d = 0; d < 3; ++d) {
     double lo = c[d] * cell_side_[d], hi = lo + cell_side_[d];
@@ -189,8 +192,8 @@ void EventLoop<Rule>::scan_pairs(std::uint32_t i, bool whole_stencil, int dim, i
   double dt_best = best.time - now;
   std::int32_t partner = -1;
   // i itself needs no test: it is at its own time, so d = 0 and it does not approach.
-  const int cell = cell_[i];
-  const Stencil& stencil = reach(cell, reach_set(whole_stencil, dim, side));
+  const int cell = this->cell(i);
+  const Stencil& stencil = reach(i, reach_set(whole_stencil, dim, side));
   const std::vector<Reach>& cells = stencil.cells;
   // First every cell's first sphere, fetched ahead, so that the cache misses of the 27 cells
   // overlap instead of queueing one behind the other; the occupied cells are listed without a
@@ -402,7 +405,7 @@ template <class Rule>
 void EventLoop<Rule>::cross_cell(std::uint32_t i, int dim, int side) {
   Sphere& s = spheres_[i];
   advance(s);
-  auto c = cell_coords(cell_[i]);
+  auto c = cell_coords(cell(i));
   c[dim] += side;
   if (c[dim] < 0) {
     c[dim] = nc_[dim] - 1;
@@ -473,7 +476,7 @@ void EventLoop<Rule>::check_sphere(std::uint32_t i) const {
                                        "(box-frame coordinate {:.15g}, L = {:.15g})",
                                        id_[i], d, time(), x, L_));
   }
-  for_each_neighbour(cell_[i], [&](int j, const Vec3& shift) {
+  for_each_neighbour(i, [&](int j, const Vec3& shift) {
     if (static_cast<std::uint32_t>(j) == i) return;
     const Sphere& b = spheres_[j];
     const double dist = (s.r - (b.r + b.v * (now_ - b.t) + shift)).norm();
@@ -489,7 +492,7 @@ double EventLoop<Rule>::min_pair_distance() const {
   for (std::uint32_t i = 0; i < spheres_.size(); ++i) {
     const Sphere& s = spheres_[i];
     const Vec3 ri = s.r + s.v * (now_ - s.t);
-    for_each_neighbour(cell_[i], [&](int j, const Vec3& shift) {
+    for_each_neighbour(i, [&](int j, const Vec3& shift) {
       if (static_cast<std::uint32_t>(j) <= i) return;
       const Sphere& b = spheres_[j];
       best = std::min(best, (ri - (b.r + b.v * (now_ - b.t) + shift)).norm());
@@ -528,10 +531,10 @@ void EventLoop<Rule>::reorder() {
   events_since_reorder_ = 0;
   const std::size_t n = spheres_.size();
   std::vector<std::uint32_t> start(head_.size() + 1, 0);
-  for (const std::int32_t c : cell_) ++start[c + 1];
+  for (std::uint32_t i = 0; i < n; ++i) ++start[cell(i) + 1];
   for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
   std::vector<std::uint32_t> order(n);
-  for (std::uint32_t i = 0; i < n; ++i) order[start[cell_[i]]++] = i;
+  for (std::uint32_t i = 0; i < n; ++i) order[start[cell(i)]++] = i;
   auto permute = [&](auto& v) {
     if (v.empty()) return;
     std::remove_reference_t<decltype(v)> sorted(n);
@@ -539,13 +542,13 @@ void EventLoop<Rule>::reorder() {
     v.swap(sorted);
   };
   permute(spheres_);
-  permute(cell_);
+  permute(predicted_);  // their cells; the predictions are made afresh below
   permute(id_);
   permute(spin_);
   permute(last_offgoing_);
   permute(last_pair_time_);
   std::fill(head_.begin(), head_.end(), -1);
-  for (std::uint32_t i = static_cast<std::uint32_t>(n); i-- > 0;) link(i, cell_[i]);
+  for (std::uint32_t i = static_cast<std::uint32_t>(n); i-- > 0;) link(i, cell(i));
   resynchronise();
 }
 

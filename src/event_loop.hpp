@@ -70,10 +70,12 @@ class EventLoop final : public Simulation {
   // or cell crossing, and its next pair contact. Keeping them apart lets a cell crossing keep
   // a still-valid pair prediction and look only at the cells it brings into reach.
   enum Kind : std::uint8_t { kWall, kCell };
-  struct Boundary {
+  struct Boundary {  // the sphere's cell, and its next exit from it
     double time = kInf;
+    std::int32_t cell = 0;
     Kind kind = kCell;
     std::int8_t dim = 0, side = 0;
+    std::uint8_t cell_class = 0;  // the cell's stencil class (kept here: one cache line less)
   };
   struct PairEvent {
     double time = kInf;
@@ -104,8 +106,9 @@ class EventLoop final : public Simulation {
     bool shifted = false;  // some neighbour is a periodic image (else every shift is 0)
   };
   static int reach_set(bool whole, int dim, int side) { return whole ? 0 : 1 + 2 * dim + (side > 0); }
-  const Stencil& reach(int cell, int set) const { return stencils_[cell_class_[cell]][set]; }
-  template <class F> void for_each_neighbour(int cell, F&& f) const;
+  int cell(std::uint32_t i) const { return predicted_[i].boundary.cell; }
+  const Stencil& reach(std::uint32_t i, int set) const { return stencils_[predicted_[i].boundary.cell_class][set]; }
+  template <class F> void for_each_neighbour(std::uint32_t i, F&& f) const;
 
   // Events.
   void advance(Sphere& s) const {
@@ -145,13 +148,13 @@ class EventLoop final : public Simulation {
     Boundary boundary;
     PairEvent pair;
   };
+  static_assert(sizeof(Predictions) == 32, "two to a cache line");
   HotVector<Predictions> predicted_;
   std::vector<double> last_pair_time_;      // TC model only: time of each sphere's last pair collision
   std::vector<std::int8_t> last_offgoing_;  // paper wall rule: x-wall side of the last hit if off-going
   EventQueue queue_;
   int nc_[3];
   double cell_side_[3];
-  HotVector<std::int32_t> cell_;  // slot -> its cell
   HotVector<std::int32_t> head_, prev_;
   std::vector<std::uint8_t> cell_class_;           // cell -> its stencil class
   Stencil stencils_[64][7];                        // class -> reach_set -> cells in reach

@@ -47,7 +47,7 @@ void EventLoop<Rule>::save(CheckpointWriter& out, const std::string& group) cons
     v.push_back(s.v);
     t.push_back(s.t);
     count.push_back(s.count);
-    cell.push_back(cell_[i]);
+    cell.push_back(this->cell(i));
     next.push_back(s.next);
     const Boundary& b = predicted_[i].boundary;
     const PairEvent& p = predicted_[i].pair;
@@ -126,7 +126,6 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
     if (s.t > now_) bad("t", "a sphere is ahead of the clock");
     s.count = count[i];
   }
-  cell_.assign(cell.begin(), cell.end());
   std::vector<bool> seen(n, false);
   for (std::uint32_t id : id_) {
     if (id >= n || seen[id]) bad("id", "not a permutation of the sphere ids");
@@ -147,7 +146,11 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
   for (std::size_t i = 0; i < n; ++i) {
     if (bound[3 * i] != kWall && bound[3 * i] != kCell) bad("boundary", "unknown event kind");
     if (bound[3 * i + 1] < 0 || bound[3 * i + 1] > 2 || std::abs(bound[3 * i + 2]) > 1) bad("boundary", "no such face");
-    predicted_[i].boundary = {bound_time[i], static_cast<Kind>(bound[3 * i]), bound[3 * i + 1], bound[3 * i + 2]};
+    Boundary& b = predicted_[i].boundary;
+    b.time = bound_time[i];
+    b.kind = static_cast<Kind>(bound[3 * i]);
+    b.dim = bound[3 * i + 1];
+    b.side = bound[3 * i + 2];
     if (partner[i] < -1 || partner[i] >= static_cast<std::int32_t>(n) || partner[i] == static_cast<std::int32_t>(i))
       bad("partner", "no such sphere");
     predicted_[i].pair = {pair_time[i], partner[i], partner_count[i]};
@@ -159,6 +162,11 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
   if (!counts_at_check_.empty() && counts_at_check_.size() != n) bad("counts_at_check", "one per sphere, or none");
 
   build_grid();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cell[i] < 0 || static_cast<std::size_t>(cell[i]) >= head_.size()) bad("cell", "no such cell");
+    predicted_[i].boundary.cell = cell[i];
+    predicted_[i].boundary.cell_class = cell_class_[cell[i]];
+  }
   const auto head = in.get<std::int32_t>(g + "head", head_.size());
   head_.assign(head.begin(), head.end());
   const auto next = in.get<std::int32_t>(g + "next", n);
@@ -170,7 +178,7 @@ EventLoop<Rule>::EventLoop(const SystemConfig& config, const CheckpointReader& i
   std::fill(seen.begin(), seen.end(), false);
   for (std::size_t c = 0; c < head_.size(); ++c)
     for (std::int32_t j = head_[c], before = -1; j != -1; before = j, j = spheres_[j].next) {
-      if (j < 0 || j >= static_cast<std::int32_t>(n) || seen[j] || cell_[j] != static_cast<std::int32_t>(c) ||
+      if (j < 0 || j >= static_cast<std::int32_t>(n) || seen[j] || this->cell(j) != static_cast<std::int32_t>(c) ||
           prev_[j] != before)
         bad("next", "the cell lists are damaged");
       seen[j] = true;
