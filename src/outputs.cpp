@@ -180,6 +180,7 @@ nlohmann::json summary_json(const RunResult& r) {
   j["cycles"] = {{"total", r.cycles_total}, {"equilibration", r.equilibration_cycles}, {"averaging", r.averaging_cycles}};
   j["averaging_restarts"] = r.averaging_restarts;
   j["equilibration_time"] = r.equilibration_time >= 0 ? nlohmann::json(r.equilibration_time) : nlohmann::json();
+  j["equilibration_window"] = r.equilibration_window > 0 ? nlohmann::json(r.equilibration_window) : nlohmann::json();
   nlohmann::json means = nlohmann::json::object();
   if (r.steady)
     for (const auto& [name, e] : r.means) means[name] = estimate_json(e);

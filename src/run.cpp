@@ -419,8 +419,12 @@ RunResult execute(const Scene& scene, const RunHooks& hooks, const CheckpointRea
                                        naive_mean(Eav.subspan(0, Eav.size() / 2)).mean,
                                        naive_mean(Eav.subspan(Eav.size() - Eav.size() / 2)).mean);
     }
-    const std::size_t settle = settle_index(fx, static_cast<std::size_t>(W), result.means["x_fraction"].mean,
-                                            scene.equilibration_tolerance);
+    // A window too short for the fluctuations would put the time at the run's last excursion.
+    const std::size_t window = settle_window(fx.size() - from, result.means["x_fraction"].error,
+                                             static_cast<std::size_t>(W), scene.equilibration_tolerance);
+    result.equilibration_window = static_cast<long>(window);
+    const std::size_t settle =
+        window ? settle_index(fx, window, result.means["x_fraction"].mean, scene.equilibration_tolerance) : fx.size();
     if (settle < fx.size()) result.equilibration_time = static_cast<double>(settle);
     if (scene.profiles && profile_samples > 0) {
       const double bin_volume = scene.box_side() * scene.box_side() * scene.box_side() / scene.profile_bins;

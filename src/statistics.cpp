@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace shaker {
 
@@ -100,6 +101,15 @@ std::size_t settle_index(std::span<const double> values, std::size_t window, dou
     answer = c;
   }
   return answer;
+}
+
+std::size_t settle_window(std::size_t n, double mean_error, std::size_t window, double tolerance) {
+  std::size_t w = std::max<std::size_t>(window, 1);
+  while (mean_error * std::sqrt(static_cast<double>(n) / static_cast<double>(w)) > tolerance / 4) {
+    w *= 2;
+    if (4 * w > n) return 0;
+  }
+  return w;
 }
 
 std::size_t mser_truncation(std::span<const double> values, std::size_t batch) {

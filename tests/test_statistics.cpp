@@ -49,6 +49,26 @@ TEST_CASE("the drift test and the settling time", "[statistics]") {
   CHECK(settle < 150);
 }
 
+TEST_CASE("the equilibration window grows until noise cannot stray past the tolerance", "[statistics]") {
+  // Tolerance 0.03: a window's mean may scatter by 0.0075. White noise of SD 0.04 over 8000
+  // values has a mean error of 0.04 / sqrt(8000) (blocking measures it to a few per cent) and
+  // window means scattering by 0.04 / sqrt(w): 0.0089 at w = 20, 0.0063 at w = 40.
+  Rng rng(11);
+  std::vector<double> x(8000);
+  for (auto& v : x) v = 0.4 + 0.04 * rng.normal();
+  CHECK(settle_window(x.size(), blocked_mean(x).error, 20, 0.03) == 40);
+  // A transient 0.1 above for the first 300 values: a 40-value mean strays while more than 30%
+  // of it lies in the transient, i.e. up to c = 288 (its noise, 0.0063, moves that by ~2).
+  for (std::size_t k = 0; k < 300; ++k) x[k] += 0.1;
+  const std::size_t settle = settle_index(x, 40, 0.4, 0.03);
+  CHECK(settle >= 280);
+  CHECK(settle <= 300);
+  // Quiet enough at the first window; and noise of SD 1 would need w >= (1 / 0.0075)^2 ~ 17800,
+  // more than a quarter of 1000 values.
+  CHECK(settle_window(1000, 0.001 / std::sqrt(1000.0), 20, 0.03) == 20);
+  CHECK(settle_window(1000, 1.0 / std::sqrt(1000.0), 20, 0.03) == 0);
+}
+
 TEST_CASE("an error is resolved only when blocking finds its plateau with enough blocks", "[statistics]") {
   // White noise of 4096 values: the plateau is the first level (4096 blocks).
   Rng rng(7);

@@ -52,6 +52,8 @@ struct RunResult {
   std::string steady_note;
   long cycles_total = 0, equilibration_cycles = 0, averaging_cycles = 0;
   double equilibration_time = -1;   // cycles; -1: not determined
+  long equilibration_window = 0;    // of the running mean it was found with (its resolution);
+                                    // 0 with a time of -1: the x-energy fraction is too noisy
   int averaging_restarts = 0;       // times MSER moved the start of averaging later
   std::map<std::string, Estimate> means;  // steady-state means over per-cycle means
   CollisionCounts counts;           // whole run

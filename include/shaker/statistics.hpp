@@ -36,6 +36,13 @@ bool halves_agree(std::span<const double> values, double sigmas);
 // `steady` for every c' >= c; values.size() when it never does.
 std::size_t settle_index(std::span<const double> values, std::size_t window, double steady, double tolerance);
 
+// The window for settle_index that noise cannot fool: `window`, doubled until a mean over it
+// scatters by at most a quarter of the tolerance, so that noise alone strays past the
+// tolerance only as a 4-sigma event. A w-value mean of a steady part of n values whose mean
+// has standard error e scatters by about e sqrt(n / w) (less for w below the correlation time,
+// so this errs long). 0 when the steady part would hold fewer than 4 such windows: too noisy.
+std::size_t settle_window(std::size_t n, double mean_error, std::size_t window, double tolerance);
+
 // MSER (White 1997): the truncation d <= n/2 that minimises sum_{k>=d} (x_k - mean_d)^2 / (n - d)^2,
 // i.e. the warm-up to discard so that what remains has the smallest standard error. Candidates
 // are multiples of `batch`.

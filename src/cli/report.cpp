@@ -49,7 +49,13 @@ std::string run_report(const RunResult& r) {
                        (r.scene.out_dir / "checkpoint.h5").string(), r.scene.out_dir.string());
   out += fmt::format("cycles: {} equilibration + {} averaging", r.equilibration_cycles, r.averaging_cycles);
   if (r.averaging_restarts > 0) out += fmt::format(" (averaging restarted {} times: MSER found a longer warm-up)", r.averaging_restarts);
-  if (r.equilibration_time >= 0) out += fmt::format(" (x-energy fraction settled after {:.0f} cycles)", r.equilibration_time);
+  if (r.equilibration_time == 0)
+    out += fmt::format(" (x-energy fraction steady from its first {}-cycle window)", r.equilibration_window);
+  else if (r.equilibration_time > 0)
+    out += fmt::format(" (x-energy fraction settled after {:.0f} cycles, in its {}-cycle running mean)",
+                       r.equilibration_time, r.equilibration_window);
+  else if (r.steady && r.equilibration_window == 0)
+    out += fmt::format(" (x-energy fraction too noisy for an equilibration time within {:g})", s.equilibration_tolerance);
   out += "\n";
   if (r.steady) {
     out += "steady-state means over whole cycles (standard errors by blocking):\n";
