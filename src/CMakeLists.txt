@@ -16,6 +16,7 @@ add_library(shaker_core STATIC
   run_plot.cpp
   scene.cpp
   statistics.cpp
+  stored_run.cpp
 )
 # The pair scan computes every candidate's delay and then selects (event_loop.cpp); GCC
 # vectorises that only if it may compute a quotient that is then discarded, which

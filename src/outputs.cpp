@@ -161,7 +161,7 @@ nlohmann::json summary_json(const RunResult& r) {
   const Scene& s = r.scene;
   nlohmann::json j;
   j["shaker_version"] = version;
-  j["scene"] = {{"name", s.name}, {"file", s.source.string()}};
+  j["scene"] = {{"name", s.name}, {"file", s.source.string()}, {"settings", run_settings(s)}};
   j["parameters"] = {{"N", s.n},          {"rho", s.rho},           {"eps", s.restitution.eps},
                      {"eps_w", s.restitution.eps_w}, {"beta", s.restitution.beta}, {"beta_w", s.restitution.beta_w},
                      {"q", s.restitution.q}, {"lambda", s.amplitude()}, {"law", s.law == ShakerLaw::Sawtooth ? "sawtooth" : s.law == ShakerLaw::Sine ? "sine" : "none"},

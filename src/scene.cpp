@@ -501,6 +501,13 @@ std::vector<SweepPoint> load_scene(const std::filesystem::path& file, const std:
   return parse_scene(text.str(), file.string(), overrides);
 }
 
+std::vector<std::string> run_settings(const Scene& scene) {
+  std::vector<std::string> settings = scene.settings;
+  std::erase_if(settings, [](const std::string& s) { return s.rfind("output.dir=", 0) == 0; });
+  std::sort(settings.begin(), settings.end());
+  return settings;
+}
+
 Scene load_single_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   auto points = load_scene(file, overrides);
   if (points.size() != 1)

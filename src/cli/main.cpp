@@ -20,6 +20,7 @@
 #include "report.hpp"
 #include "shell/shell_command.hpp"
 #include "shaker/outputs.hpp"
+#include "shaker/stored_run.hpp"
 #include "shaker/theory_command.hpp"
 #include "shaker/version.hpp"
 
@@ -94,20 +95,29 @@ int run_command(const RunOptions& o, const std::string& resume_dir, double stop_
   return exit_code(r);
 }
 
-int sweep_command(const RunOptions& o, int jobs, const std::string& table) {
+struct SweepOptions {
+  int jobs = 1;
+  std::string table;
+  bool resume = false;     // keep the points their folders hold, continue the interrupted ones
+  double stop_after = -1;  // each point stops as if interrupted after this many cycles
+};
+
+int sweep_command(const RunOptions& o, const SweepOptions& so) {
   auto points = shaker::load_scene(o.scene, overrides(o));
   std::vector<shaker::SweepRow> rows(points.size());
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> finished{0};
   std::mutex print;
-  std::string first_error;
   auto worker = [&] {
     for (std::size_t p; (p = next++) < points.size() && !stop_requested;) {
       shaker::RunHooks hooks;
       hooks.stop = &stop_requested;
+      hooks.stop_after_cycles = so.stop_after;
       rows[p].label = points[p].label;
+      const auto stored = so.resume ? shaker::find_stored_run(points[p].scene, rows[p].result) : shaker::StoredRun::None;
       try {
-        rows[p].result = shaker::run_scene(points[p].scene, hooks);
+        if (stored == shaker::StoredRun::Interrupted) rows[p].result = shaker::resume_run(points[p].scene.out_dir, hooks);
+        else if (stored == shaker::StoredRun::None) rows[p].result = shaker::run_scene(points[p].scene, hooks);
       } catch (const std::exception& e) {
         rows[p].result.scene = points[p].scene;
         rows[p].result.status = std::string("failed: ") + e.what();
@@ -115,8 +125,9 @@ int sweep_command(const RunOptions& o, int jobs, const std::string& table) {
       std::lock_guard lock(print);
       const auto& r = rows[p].result;
       auto it = r.means.find("E");
-      std::cerr << fmt::format("[{}/{}] {}: {} E* = {} Gamma = {} ({:.1f} s)\n", ++finished, points.size(),
-                               points[p].label, r.status,
+      const char* how = stored == shaker::StoredRun::Finished ? "kept " : stored == shaker::StoredRun::Interrupted ? "resumed, " : "";
+      std::cerr << fmt::format("[{}/{}] {}: {}{} E* = {} Gamma = {} ({:.1f} s)\n", ++finished, points.size(),
+                               points[p].label, how, r.status,
                                r.steady && it != r.means.end() ? shaker::format_estimate(it->second) : "—",
                                r.steady && r.means.count("Gamma") ? shaker::format_estimate(r.means.at("Gamma")) : "—",
                                r.wall_seconds);
@@ -124,18 +135,19 @@ int sweep_command(const RunOptions& o, int jobs, const std::string& table) {
   };
   const auto sweep_start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
-  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (int j = 0; j < std::max(1, so.jobs); ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   const auto base = points.size() > 1 ? points.front().scene.out_dir.parent_path() : points.front().scene.out_dir;
   const std::string title = fmt::format("{} ({} points)", points.front().scene.name, points.size());
   const std::string md = shaker::sweep_markdown(rows, title);
   shaker::write_file_atomic(base / "sweep.csv", shaker::sweep_csv(rows));
   shaker::write_file_atomic(base / "sweep.md", md);
+  const std::string& table = so.table;
   if (!table.empty()) {
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count();
     std::string header = fmt::format(
         "<!-- written by `shaker sweep {} -j {} --table {}`{}; shaker {}; {} points in {:.1f} s wall time on {} cores -->\n",
-        o.scene, jobs, table, o.sets.empty() ? "" : " with --set " + fmt::format("{}", fmt::join(o.sets, " --set ")),
+        o.scene, so.jobs, table, o.sets.empty() ? "" : " with --set " + fmt::format("{}", fmt::join(o.sets, " --set ")),
         shaker::version, points.size(), total, std::thread::hardware_concurrency());
     // What a person wrote below the marker survives the rewrite; the table above it is replaced.
     std::string kept;
@@ -147,7 +159,8 @@ int sweep_command(const RunOptions& o, int jobs, const std::string& table) {
   }
   std::cout << md << fmt::format("\nwritten: {}, {}{}\n", (base / "sweep.csv").string(), (base / "sweep.md").string(),
                                  table.empty() ? "" : ", " + table);
-  return stop_requested ? 130 : 0;
+  const bool interrupted = std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.result.status == "interrupted"; });
+  return stop_requested || interrupted ? 130 : 0;
 }
 
 void print_keys(bool markdown) {
@@ -187,12 +200,17 @@ int main(int argc, char** argv) {
   });
 
   RunOptions sweep_opts;
-  int jobs = 1;
-  std::string table;
+  SweepOptions sweep_more;
   auto* sweep = app.add_subcommand("sweep", "run every point of a scene whose keys hold lists; write one combined table");
   add_run_options(sweep, sweep_opts);
-  sweep->add_option("-j,--jobs", jobs, "points run at once")->check(CLI::Range(1, 256));
-  sweep->add_option("--table", table,
+  sweep->add_option("-j,--jobs", sweep_more.jobs, "points run at once")->check(CLI::Range(1, 256));
+  sweep->add_flag("--resume", sweep_more.resume,
+                  "keep every point whose folder holds a finished run of exactly that point (summary.json), continue "
+                  "every interrupted one from its checkpoint.h5, bit for bit, and run the rest");
+  sweep->add_option("--stop-after", sweep_more.stop_after,
+                    "stop each point as if interrupted once this many cycles have run in all (continue with --resume)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--table", sweep_more.table,
                     fmt::format("also write the Markdown table to this file (e.g. docs/results/table1.md), keeping "
                                 "whatever follows a line '{}' in it",
                                 kTableMarker));
@@ -216,7 +234,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     if (*run) return run_command(run_opts, resume_dir, stop_after);
-    if (*sweep) return sweep_command(sweep_opts, jobs, table);
+    if (*sweep) return sweep_command(sweep_opts, sweep_more);
     if (*render) return shaker::run_render_command();
     if (*figure) return shaker::run_figure_command(stop_requested);
     if (*shell) return shaker::run_shell_command(stop_requested);
