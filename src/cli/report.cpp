@@ -48,7 +48,9 @@ std::string run_report(const RunResult& r) {
     out += fmt::format("checkpoint: {} (continue with `shaker run --resume {}`)\n",
                        (r.scene.out_dir / "checkpoint.h5").string(), r.scene.out_dir.string());
   out += fmt::format("cycles: {} equilibration + {} averaging", r.equilibration_cycles, r.averaging_cycles);
-  if (r.averaging_restarts > 0) out += fmt::format(" (averaging restarted {} times: MSER found a longer warm-up)", r.averaging_restarts);
+  if (r.averaging_restarts > 0)
+    out += fmt::format(" (averaging restarted {}: MSER found a longer warm-up)",
+                       r.averaging_restarts == 1 ? std::string("once") : fmt::format("{} times", r.averaging_restarts));
   if (r.equilibration_time == 0)
     out += fmt::format(" (x-energy fraction steady from its first {}-cycle window)", r.equilibration_window);
   else if (r.equilibration_time > 0)
