@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `shaker view` on a virtual X display (Xvfb): the window comes up, key s saves a screenshot,
 # key + raises the amplitude (the engine confirms the live change), a second screenshot shows
-# the new amplitude, space pauses and q closes the window with exit code 0.
+# the new amplitude, space pauses and q closes the window with exit code 0; SIGINT closes it
+# with exit code 130.
 # Usage: scripts/check-view-xvfb.sh SHAKER_BINARY [WORK_DIR]   (exit 77: skipped, tools missing)
 # The screenshots stay in WORK_DIR (view_000.png before, view_001.png after the key press).
 set -u
@@ -49,6 +50,18 @@ xdotool key q
 wait $view
 code=$?
 [ $code -eq 0 ] || { echo "FAIL: the view exited with $code"; cat "$log"; exit 1; }
+
+# Ctrl-C (SIGINT) closes the window too, at once, with exit code 130 (not after --quit-after).
+"$SHAKER" view --set system.N=200 --quit-after 50 >"$work/view-int.log" 2>&1 &
+view=$!
+timeout 20 xdotool search --sync --onlyvisible --name 'shaker view' >/dev/null || { echo "FAIL: no second window"; exit 1; }
+sleep 1
+kill -INT $view
+started=$SECONDS
+wait $view
+code=$?
+[ $code -eq 130 ] || { echo "FAIL: after SIGINT the view exited with $code"; cat "$work/view-int.log"; exit 1; }
+[ $((SECONDS - started)) -le 5 ] || { echo "FAIL: the view took $((SECONDS - started)) s to close after SIGINT"; exit 1; }
 INNER
 xvfb-run -a -s "-screen 0 1400x900x24" bash "$work/drive.sh" || exit 1
 

@@ -2,6 +2,7 @@
 // The contract between `shaker view` and the render plugin's live window. The engine owns the
 // system and hands the plugin a LiveSource; the plugin owns the window, its event loop and the
 // keys, and asks the source to advance, to change the amplitude and to start again.
+#include <atomic>
 #include <filesystem>
 #include <string>
 
@@ -33,6 +34,7 @@ struct LiveViewOptions {
   double frames_per_second = 30;
   std::filesystem::path screenshot_stem = "shaker-view";  // key s writes STEM_NNN.png
   double quit_after_seconds = 0;    // > 0: close by itself (tests, demos)
+  const std::atomic<bool>* stop = nullptr;  // once set (Ctrl-C, SIGTERM), the window closes
 };
 
 }  // namespace shaker

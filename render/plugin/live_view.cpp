@@ -162,8 +162,10 @@ class LiveWindow {
   }
 
   void tick() {
-    if (options_.quit_after_seconds > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > options_.quit_after_seconds) {
+    const bool stopped = options_.stop && options_.stop->load();
+    if (stopped || (options_.quit_after_seconds > 0 &&
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() >
+                        options_.quit_after_seconds)) {
       interactor_->TerminateApp();
       return;
     }

@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
     if (*render) return shaker::run_render_command();
     if (*figure) return shaker::run_figure_command(stop_requested);
     if (*shell) return shaker::run_shell_command(stop_requested);
-    if (*view) return shaker::run_view_command();
+    if (*view) return shaker::run_view_command(stop_requested);
     if (*keys) {
       print_keys(markdown);
       return 0;

@@ -111,7 +111,7 @@ CLI::App* add_view_command(CLI::App& app) {
   return cmd;
 }
 
-int run_view_command() {
+int run_view_command([[maybe_unused]] const std::atomic<bool>& stop) {
   [[maybe_unused]] auto& o = options();  // unused without the render loader
   // Before anything loads VTK: without a display say so, never let a window abort the process.
   const char* display = std::getenv("DISPLAY");
@@ -124,9 +124,10 @@ int run_view_command() {
   view.colormap = source.scene().render.colormap;  // the scene's render.* keys colour the spheres
   view.energy_frame = source.scene().render.energy_frame;
   view.chart = !o.no_chart;
+  view.stop = &stop;
   std::string error;
   if (!run_live_view(source, view, error)) throw std::runtime_error("view: " + error);
-  return 0;
+  return stop ? 130 : 0;
 #else
   throw std::runtime_error("view: this shaker was built without the render plugin");
 #endif
