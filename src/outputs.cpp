@@ -105,10 +105,31 @@ nlohmann::json estimate_json(const Estimate& e) {
   return {{"mean", e.mean}, {"error", e.error}, {"cycles", e.count}, {"blocks", e.blocks}, {"resolved", e.resolved}};
 }
 
+// CollisionCounts::values() order.
+constexpr const char* kCountNames[] = {"pair",         "wall_x_low",   "wall_x_high",    "oncoming",     "offgoing",
+                                       "paper_double", "wall_lateral", "cell_crossings", "stale_events", "tc_elastic"};
+
 nlohmann::json counts_json(const CollisionCounts& c) {
-  return {{"pair", c.pair},           {"wall_x_low", c.wall_x_low}, {"wall_x_high", c.wall_x_high},
-          {"oncoming", c.oncoming},   {"offgoing", c.offgoing},     {"paper_double", c.paper_double},
-          {"wall_lateral", c.wall_lateral}, {"cell_crossings", c.cell_crossings}, {"stale_events", c.stale}, {"tc_elastic", c.tc_elastic}};
+  nlohmann::json j;
+  const auto values = c.values();
+  for (std::size_t k = 0; k < values.size(); ++k) j[kCountNames[k]] = values[k];
+  return j;
+}
+
+CollisionCounts counts_from_json(const nlohmann::json& j) {
+  std::vector<std::uint64_t> values;
+  for (const char* name : kCountNames) values.push_back(j.at(name).get<std::uint64_t>());
+  return CollisionCounts::from_values(values);
+}
+
+Estimate estimate_from_json(const nlohmann::json& j) {
+  Estimate e;
+  e.mean = j.at("mean").get<double>();
+  e.error = j.at("error").get<double>();
+  e.count = j.at("cycles").get<std::size_t>();
+  e.blocks = j.at("blocks").get<std::size_t>();
+  e.resolved = j.at("resolved").get<bool>();
+  return e;
 }
 
 // `quantity` names what is binned in the header comment, `column` the first column.
@@ -192,6 +213,28 @@ nlohmann::json summary_json(const RunResult& r) {
   j["collisions_per_second"] = r.collisions_per_second;
   j["theory"] = theory_predictions(s);
   return j;
+}
+
+RunResult result_from_summary(const nlohmann::json& summary, const Scene& scene) {
+  RunResult r;
+  r.scene = scene;
+  r.status = summary.at("status").get<std::string>();
+  r.steady = summary.at("steady").get<bool>();
+  if (summary.contains("note")) r.steady_note = summary["note"].get<std::string>();
+  const auto& cycles = summary.at("cycles");
+  r.cycles_total = cycles.at("total").get<long>();
+  r.equilibration_cycles = cycles.at("equilibration").get<long>();
+  r.averaging_cycles = cycles.at("averaging").get<long>();
+  r.averaging_restarts = summary.at("averaging_restarts").get<int>();
+  if (!summary.at("equilibration_time").is_null()) r.equilibration_time = summary["equilibration_time"].get<double>();
+  if (summary.contains("equilibration_window") && !summary["equilibration_window"].is_null())
+    r.equilibration_window = summary["equilibration_window"].get<long>();
+  for (const auto& [name, e] : summary.at("means").items()) r.means[name] = estimate_from_json(e);
+  r.counts = counts_from_json(summary.at("collisions"));
+  r.counts_averaging = counts_from_json(summary.at("collisions_averaging"));
+  r.wall_seconds = summary.at("wall_seconds").get<double>();
+  r.collisions_per_second = summary.at("collisions_per_second").get<double>();
+  return r;
 }
 
 void write_run_outputs(const RunResult& r) {

@@ -61,6 +61,9 @@ class H5mdWriter : public FrameSink {
 // Both kinetic-theory models' E* and T* for the scene's parameters (null where they do not apply).
 nlohmann::json theory_predictions(const Scene& scene);
 nlohmann::json summary_json(const RunResult& result);
+// The RunResult that summary_json() wrote, for `scene`: means, errors, counts, cycles and wall
+// time (no histograms, profiles or per-cycle series).
+RunResult result_from_summary(const nlohmann::json& summary, const Scene& scene);
 // summary.json, cycles.csv, velocity histograms, profiles.
 void write_run_outputs(const RunResult& result);
 

@@ -108,6 +108,7 @@ Scene load_single_scene(const std::filesystem::path& file,
 // Every key of the scene as set, but output.dir, sorted: two runs with the same are the same run
 // (summary.json keeps them; `shaker sweep --resume` compares them).
 std::vector<std::string> run_settings(const Scene& scene);
+
 // Parses TOML text (for tests); `file` is only used in messages.
 std::vector<SweepPoint> parse_scene(const std::string& toml_text, const std::string& file,
                                     const std::vector<std::string>& overrides = {});

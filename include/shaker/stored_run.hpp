@@ -2,8 +2,6 @@
 // What a run's folder already holds, so that `shaker sweep --resume` redoes nothing: a finished
 // run of exactly this scene (its summary.json), or an interrupted one (its checkpoint.h5).
 // "Exactly" means every scene key as set, but for output.dir (a sweep's folder may be moved).
-#include <nlohmann/json.hpp>
-
 #include "shaker/run.hpp"
 #include "shaker/scene.hpp"
 
@@ -15,8 +13,5 @@ enum class StoredRun { None, Finished, Interrupted };
 // counts, cycles, wall time; no histograms or per-cycle series). A folder of another scene,
 // or of a run that failed, is None: run it again.
 StoredRun find_stored_run(const Scene& scene, RunResult& finished);
-
-// The RunResult that summary_json() wrote, for `scene`.
-RunResult result_from_summary(const nlohmann::json& summary, const Scene& scene);
 
 }  // namespace shaker

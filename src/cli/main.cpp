@@ -159,7 +159,7 @@ int sweep_command(const RunOptions& o, const SweepOptions& so) {
   }
   std::cout << md << fmt::format("\nwritten: {}, {}{}\n", (base / "sweep.csv").string(), (base / "sweep.md").string(),
                                  table.empty() ? "" : ", " + table);
-  const bool interrupted = std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.result.status == "interrupted"; });
+  const bool interrupted = std::any_of(rows.begin(), rows.end(), [](const auto& row) { return row.result.status == "interrupted"; });
   return stop_requested || interrupted ? 130 : 0;
 }
 
