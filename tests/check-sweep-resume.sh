@@ -36,6 +36,14 @@ grep -q '^\[./2\] rho=0.4: ok' "$work/log" || fail "rho=0.4 not run again: $(cat
 diff <(numbers "$work/straight/sweep.csv") <(numbers "$work/pieces/sweep.csv") || fail "the rerun point differs"
 sweep --out "$work/pieces" --resume --set system.eps=0.7 > /dev/null 2> "$work/log"
 if grep -q 'kept' "$work/log"; then fail "a run of eps = 0.8 kept for eps = 0.7: $(cat "$work/log")"; fi
+# A damaged checkpoint is not continued: that point runs afresh, to the same numbers.
+sweep --out "$work/damaged" --stop-after 15 > /dev/null 2>&1 || true
+head -c 2000 "$work/damaged/rho=0.4/checkpoint.h5" > "$work/part" && mv "$work/part" "$work/damaged/rho=0.4/checkpoint.h5"
+sweep --out "$work/damaged" --resume > /dev/null 2> "$work/log"
+grep -q '^\[./2\] rho=0.2: resumed, ok' "$work/log" || fail "rho=0.2 not resumed: $(cat "$work/log")"
+grep -q '^\[./2\] rho=0.4: ok' "$work/log" || fail "rho=0.4 not run afresh: $(cat "$work/log")"
+diff <(numbers "$work/straight/sweep.csv") <(numbers "$work/damaged/sweep.csv") || fail "the point run afresh differs"
+
 # A point continued from its checkpoint (whose scene lists its keys in another order) is kept
 # the next time.
 sweep --out "$work/set" --set system.eps=0.7 --stop-after 15 > /dev/null 2>&1 || true
