@@ -22,17 +22,19 @@ cmake --build "$here/build-asan" -j"$(nproc)" --target test_shaker test_theory
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 # Leaks inside libhdf5 on damaged files (the checkpoint and run.h5 damage tests) are HDF5's.
 export LSAN_OPTIONS=suppressions="$here/fuzz/lsan-hdf5.supp"
-# The [physics] cases are long statistical runs; the rest exercise every code path.
-# Two shards side by side, one a core (the runs, and the rest with the theory), each with its log.
+# The [physics] cases are long statistical runs; the rest exercise every code path. ~[.] keeps
+# out the hidden benchmarks (calibration tables, timings), which a spec of exclusions alone lets in.
+# Two shards side by side, one a core, each with its log, of about 3.5 min each here: the engine
+# and run cases, and the rest with the theory (the split follows the cases' times, --durations yes).
 asan_shard() {
   local log="$1"; shift
   if (cd "$here/build-asan/tests" && "$@") >"$log" 2>&1; then tail -n 2 "$log"; return 0; fi
   cat "$log"
   return 1
 }
-asan_shard "$here/build-asan/asan-runs.log" ./test_shaker "[run]~[physics]" &
+asan_shard "$here/build-asan/asan-runs.log" ./test_shaker "[engine]~[physics]~[.],[run]~[physics]~[.]" &
 runs=$!
-asan_shard "$here/build-asan/asan-rest.log" sh -c './test_shaker "~[run]~[physics]" && ./theory/test_theory' &
+asan_shard "$here/build-asan/asan-rest.log" sh -c './test_shaker "~[engine]~[run]~[physics]~[.]" && ./theory/test_theory' &
 rest=$!
 failed=0
 wait "$runs" || failed=1

@@ -32,6 +32,7 @@ add_library(shaker_core STATIC
   io/h5md_reader.cpp
   io/h5md_writer.cpp
   io/outputs.cpp
+  io/sample_thread.cpp
   io/species_outputs.cpp
   io/theory_inputs.cpp
   pictures/charts.cpp

@@ -14,6 +14,7 @@ add_executable(test_shaker
   test_rough.cpp
   test_pictures.cpp
   test_picture_thread.cpp
+  test_sample_thread.cpp
   test_shell.cpp
   test_checkpoint.cpp
   test_exact_averages.cpp

@@ -134,4 +134,5 @@ samples_per_cycle = 10
   CHECK(t["event_loop_seconds"].get<double>() == r.engine_seconds);
   CHECK(parts == Approx(r.wall_seconds).margin(1e-6));  // the engine's thread's parts cover its wall time
   CHECK(t["rendering_seconds"] == 0.0);
+  CHECK(t.at("writing_seconds").get<double>() > 0.0);  // timeseries.csv and run.h5, on the writer thread
 }

@@ -53,7 +53,7 @@ struct Histogram {
 struct RunTiming {
   double event_loop = 0;       // the engine, the time-weighted histograms and profiles it feeds included
   double cycle_table = 0;      // per-cycle rows and the schedule's decisions on them
-  double samples = 0;          // measuring the state at each instant, timeseries.csv, run.h5
+  double samples = 0;          // measuring the state at each instant, handing it to the writer thread
   double histograms = 0;       // the histograms' and profiles' snapshots and restarts
   double checkpoints = 0;
   double picture_wait = 0;
@@ -62,6 +62,7 @@ struct RunTiming {
   double other = 0;
   double rendering = 0;        // drawing frames and reading their pixels back (picture thread)
   double encoding = 0;         // the last PNGs and movie.mp4 (picture thread)
+  double writing = 0;          // timeseries.csv and run.h5's observables (writer thread)
 };
 
 enum class RunStatus { Ok, NotSteady, Interrupted, Failed };

@@ -97,6 +97,7 @@ std::string timing_line(const RunTiming& t) {
     out += fmt::format(", waiting for pictures {:.2f}, energy chart {:.2f}; picture thread: rendering {:.2f}, encoding {:.2f}",
                        t.picture_wait, t.energy_chart, t.rendering, t.encoding);
   out += fmt::format("; other {:.2f}", t.other);
+  if (t.writing > 0) out += fmt::format("; writer thread: timeseries.csv and run.h5 {:.2f}", t.writing);
   return out;
 }
 }  // namespace

@@ -281,7 +281,7 @@ nlohmann::json summary_json(const RunResult& r) {
                  {"checkpoints_seconds", t.checkpoints},     {"picture_wait_seconds", t.picture_wait},
                  {"energy_chart_seconds", t.energy_chart},   {"end_of_run_statistics_seconds", t.end_of_run},
                  {"other_seconds", t.other},                 {"rendering_seconds", t.rendering},
-                 {"encoding_seconds", t.encoding}};
+                 {"encoding_seconds", t.encoding},           {"writing_seconds", t.writing}};
   j["theory"] = theory_predictions(s);
   if (s.mixture()) {
     j["species"] = species_json(r);
@@ -321,17 +321,16 @@ void write_run_outputs(const RunResult& r) {
   const auto& dir = r.scene.out_dir;
   write_file_atomic(dir / "summary.json", summary_json(r).dump(2) + "\n");
   if (!r.cycles.empty()) {
-    std::ostringstream os;
-    os.precision(10);
-    os << "cycle";
-    for (const auto& [name, v] : r.cycles.front()) os << ',' << name;
-    os << '\n';
+    // By to_chars, as timeseries.csv: the bytes of %.10g at a third of the cost (run 26 has 16 000 rows).
+    std::string text = "cycle";
+    for (const auto& [name, v] : r.cycles.front()) text.append(1, ',').append(name);
+    text += '\n';
     for (std::size_t c = 0; c < r.cycles.size(); ++c) {
-      os << c + 1;
-      for (const auto& [name, v] : r.cycles[c]) os << ',' << v;
-      os << '\n';
+      put(text, static_cast<std::uint64_t>(c + 1), ',');
+      for (const auto& [name, v] : r.cycles[c]) put(text, v, ',');
+      text.back() = '\n';
     }
-    write_file_atomic(dir / "cycles.csv", os.str());
+    write_file_atomic(dir / "cycles.csv", text);
   }
   if (!r.means.empty()) {
     // The blocking curve behind each error, to see its plateau (or that it has none).

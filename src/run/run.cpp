@@ -23,6 +23,7 @@
 #include "run/frame_reporter.hpp"
 #include "run/run_checkpoint.hpp"
 #include "run/sampler.hpp"
+#include "io/sample_thread.hpp"
 #include "run/steady_state.hpp"
 #include "shaker/version.hpp"
 
@@ -91,6 +92,7 @@ class Run {
   // Sinks.
   std::unique_ptr<TimeSeriesWriter> series_;
   std::unique_ptr<H5mdWriter> h5_;
+  std::unique_ptr<SampleThread> sample_thread_;  // formats and writes the two above beside the engine
   std::unique_ptr<PictureThread> picture_sink_;
   std::unique_ptr<EnergyChartRecorder> chart_;
   std::vector<FrameSink*> trajectory_sinks_, picture_sinks_;
@@ -102,7 +104,7 @@ class Run {
   bool stop_reached_ = false;
   Clock::time_point last_progress_ = start_;
   // Parts of the wall time not in a reporter's report() (see collect_timing()).
-  double histogram_seconds_ = 0, closing_seconds_ = 0, picture_end_seconds_ = 0;
+  double histogram_seconds_ = 0, closing_seconds_ = 0, picture_end_seconds_ = 0, drain_seconds_ = 0;
   double histograms_in_cycles_ = 0;  // of histogram_seconds_, inside after_cycle()
   double checkpoint_seconds_ = 0;  // in checkpoints not made by the reporter (interruptions)
   void collect_timing();
@@ -181,8 +183,10 @@ void Run::make_reporters() {
   if (scene_.frames_every > 0)
     for (FrameSink* s : picture_sinks_) pictures_->add(*s);
   sampler_ = std::make_unique<Sampler>(scene_.samples_per_cycle, parts_.samples);
-  sampler_->add(*series_);
-  if (h5_) sampler_->add(*h5_);
+  std::vector<SampleSink*> written{series_.get()};
+  if (h5_) written.push_back(h5_.get());
+  sample_thread_ = std::make_unique<SampleThread>(written);
+  sampler_->add(*sample_thread_);
   if (chart_ && scene_.timeseries) sampler_->add(*chart_);  // else from the per-cycle means, as cycles.csv holds them
   cycles_done_ = std::make_unique<Every>(Cadence{1.0, 0, static_cast<long>(parts_.table.size()) + 1},
                                          [this](const Instant& now) { after_cycle(now); });
@@ -250,6 +254,7 @@ void Run::after_cycle(const Instant& now) {
 
 // The engine and everything measured, with the output files flushed to match.
 void Run::checkpoint() {
+  sample_thread_->drain();
   parts_.series_bytes = series_->flush();
   if (h5_) {
     h5_->flush();
@@ -336,11 +341,14 @@ void Run::close_sinks() {
       write_errors.push_back(err.what());
     }
   };
+  auto mark = Clock::now();
+  attempt([&] { sample_thread_->drain(); });
+  drain_seconds_ = seconds_since(mark);
   attempt([&] {
     if (h5_) trajectory_->emit(Instant{*sim_, sim_->time(), sim_->energies()});
   });
   for (FrameSink* s : trajectory_sinks_) attempt([&] { s->end(); });
-  auto mark = Clock::now();
+  mark = Clock::now();
   for (FrameSink* s : picture_sinks_) attempt([&] { s->end(); });
   picture_end_seconds_ = seconds_since(mark);
   mark = Clock::now();
@@ -396,7 +404,9 @@ void Run::collect_timing() {
   const Driver& d = *driver_;
   t.event_loop = d.engine_seconds - parts_.engine_seconds_before;
   t.cycle_table = d.report_seconds(parts_.table) + d.report_seconds(*cycles_done_) - histograms_in_cycles_;
-  t.samples = d.measure_seconds + d.report_seconds(*sampler_) + d.report_seconds(*trajectory_) + closing_seconds_;
+  t.samples = d.measure_seconds + d.report_seconds(*sampler_) + d.report_seconds(*trajectory_) + drain_seconds_ +
+              closing_seconds_;
+  t.writing = sample_thread_->seconds();
   t.histograms = histogram_seconds_;
   t.checkpoints = d.report_seconds(*checkpoints_) + checkpoint_seconds_;
   t.picture_wait = d.report_seconds(*pictures_) + picture_end_seconds_;
