@@ -7,7 +7,6 @@
 namespace shaker {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // Beyond this many cycles ahead an exit is reported as never (a sphere at rest in the box frame).
 constexpr double kHorizon = 1e12;

@@ -206,10 +206,25 @@ struct H5mdWriter::Impl {
   }
   // Observables are staged this many samples at a time (a few hundred kB at most).
   static constexpr std::size_t kSamplesPerWrite = 4096;
-  void write_observed() {
-    for (Element* e : {lab.get(), box.get(), com.get(), rot.get(), box_x.get()})
-      if (e) e->write_staged();
-  }
+  void write_observed();
+
+  // The observables, made and reopened in this order: the first holds the step and time the
+  // others link to.
+  struct Observable {
+    std::unique_ptr<Element> Impl::*element;
+    const char* name;
+    bool vector;  // per axis; else a scalar
+    const char* unit;
+    bool rough_only;
+    std::vector<hsize_t> shape() const { return vector ? std::vector<hsize_t>{3} : std::vector<hsize_t>{}; }
+  };
+  static constexpr Observable kObservables[] = {
+      {&Impl::lab, "kinetic_energy_lab", true, h5md::energy_unit, false},
+      {&Impl::box, "kinetic_energy_box", true, h5md::energy_unit, false},
+      {&Impl::com, "kinetic_energy_com", true, h5md::energy_unit, false},
+      {&Impl::rot, "rotational_energy", true, h5md::energy_unit, true},
+      {&Impl::box_x, "box_x", false, h5md::length_unit, false},
+  };
   void flush_now() {
     unflushed = 0;
     try {
@@ -220,6 +235,11 @@ struct H5mdWriter::Impl {
     }
   }
 };
+
+void H5mdWriter::Impl::write_observed() {
+  for (const Observable& o : kObservables)
+    if (Element* e = (this->*o.element).get()) e->write_staged();
+}
 
 H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::make_unique<Impl>()) {
   std::lock_guard lock(hdf5_lock());
@@ -265,13 +285,8 @@ H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::mak
   h5md::set_frame(m.box_velocity->value(), "lab");
 
   m.observables = m.file->createGroup("observables");
-  m.lab = std::make_unique<Element>(m.observables, "kinetic_energy_lab", std::vector<hsize_t>{3}, h5md::energy_unit);
-  const Element* sampled = m.lab.get();
-  m.box = std::make_unique<Element>(m.observables, "kinetic_energy_box", std::vector<hsize_t>{3}, h5md::energy_unit, sampled);
-  m.com = std::make_unique<Element>(m.observables, "kinetic_energy_com", std::vector<hsize_t>{3}, h5md::energy_unit, sampled);
-  if (m.rough)
-    m.rot = std::make_unique<Element>(m.observables, "rotational_energy", std::vector<hsize_t>{3}, h5md::energy_unit, sampled);
-  m.box_x = std::make_unique<Element>(m.observables, "box_x", std::vector<hsize_t>{}, h5md::length_unit, sampled);
+  for (const Impl::Observable& o : Impl::kObservables)  // the first finds no clock to link to: it is the clock
+    if (m.rough || !o.rough_only) m.*o.element = std::make_unique<Element>(m.observables, o.name, o.shape(), o.unit, m.lab.get());
 
   H5::Group params = m.file->createGroup("parameters");
   for (auto [name, value] : {std::pair{"N", static_cast<double>(scene.n)}, std::pair{"rho", scene.rho},
@@ -333,11 +348,9 @@ H5mdWriter::H5mdWriter(const Scene& scene, long samples, long frames) : impl_(st
     m.box_velocity = std::make_unique<Element>(box, "velocity", vector, f, false);
     m.last_frame_time = m.position->last_time();
     m.observables = m.file->openGroup("observables");
-    m.lab = std::make_unique<Element>(m.observables, "kinetic_energy_lab", vector, k, true);
-    m.box = std::make_unique<Element>(m.observables, "kinetic_energy_box", vector, k, false);
-    m.com = std::make_unique<Element>(m.observables, "kinetic_energy_com", vector, k, false);
-    if (m.rough) m.rot = std::make_unique<Element>(m.observables, "rotational_energy", vector, k, false);
-    m.box_x = std::make_unique<Element>(m.observables, "box_x", std::vector<hsize_t>{}, k, false);
+    for (const Impl::Observable& o : Impl::kObservables)
+      if (m.rough || !o.rough_only)
+        m.*o.element = std::make_unique<Element>(m.observables, o.name, o.shape(), k, o.element == &Impl::lab);
   } catch (const H5::Exception& e) {
     throw std::runtime_error(fmt::format("cannot resume '{}': {} (truncated or corrupted?)", m.tmp.string(), e.getDetailMsg()));
   }

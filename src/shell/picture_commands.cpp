@@ -39,8 +39,7 @@ void snapshot(Context& c, const Words& w) {
   if (!sink) throw ShellError("snapshot: " + error);
 
   const auto& config = s.simulation().config();
-  RunInfo info{s.scene().name, folder, static_cast<int>(config.n), config.box_side, 0.5, config.lambda,
-               config.restitution.q, config.rough, config.periodic_x, config.periodic_yz};
+  const RunInfo info = run_info(config, s.scene().name, folder);  // a mixture's radii and masses too
   std::vector<Vec3> position, velocity, spin;
   s.simulation().positions(position);
   s.simulation().velocities(velocity);

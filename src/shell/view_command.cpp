@@ -38,8 +38,7 @@ class SessionSource final : public LiveSource {
 
   RunInfo info() const override {
     const auto& config = session_.simulation().config();
-    return RunInfo{session_.scene().name, {}, static_cast<int>(config.n), config.box_side, 0.5, config.lambda,
-                   config.restitution.q, config.rough, config.periodic_x, config.periodic_yz};
+    return run_info(config, session_.scene().name, {});  // a mixture's radii and masses too
   }
 
   Frame advance(double cycles) override {
