@@ -114,6 +114,24 @@ TEST_CASE("schedule: collisions per sphere, then on until the errors are resolve
   CHECK(p.last.state.note.empty());
 }
 
+TEST_CASE("schedule: a transient (until_resolved = false) stops at its collision count", "[schedule]") {
+  ScheduleSpec spec;
+  spec.equilibration_cycles = 0;
+  spec.collisions_per_sphere = 100;
+  spec.min_averaging_cycles = 0;
+  spec.until_resolved = false;
+  spec.max_cycles = 300;
+  spec.window = 20;
+  spec.n = 100;
+  // An elastic gas heating up: E grows every cycle, so its error is never resolved; with
+  // until_resolved it would run to max_cycles, without it it stops at 5 cycles = 100 per sphere.
+  const Played p = play(spec, [](long k) { return 1.0 + 0.05 * k; });
+  CHECK(p.cycles == 5);
+  CHECK(p.last.state.note.empty());
+  spec.until_resolved = true;
+  CHECK(play(spec, [](long k) { return 1.0 + 0.05 * k; }).cycles == 300);
+}
+
 TEST_CASE("schedule: a run that keeps drifting stops at max_cycles with no mean and says so", "[schedule]") {
   ScheduleSpec spec;
   spec.window = 20;

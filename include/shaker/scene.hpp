@@ -85,6 +85,7 @@ struct Scene {
   double averaging_cycles = 0;
   double collisions_per_sphere = 0;
   double min_averaging_cycles = 50;
+  bool until_resolved = true;  // collisions_per_sphere runs average on until E*'s and Gamma's errors are resolved
   double target_error = 0;
   double max_cycles = 1e5;
   int samples_per_cycle = 20;

@@ -14,6 +14,7 @@ ScheduleSpec ScheduleSpec::of(const Scene& s) {
   spec.averaging_cycles = s.averaging_cycles;
   spec.collisions_per_sphere = s.collisions_per_sphere;
   spec.min_averaging_cycles = s.min_averaging_cycles;
+  spec.until_resolved = s.until_resolved;
   spec.target_error = s.target_error;
   spec.max_cycles = s.max_cycles;
   spec.window = s.equilibration_window;
@@ -84,7 +85,7 @@ ScheduleStep next_step(const ScheduleSpec& spec, const CycleTable& table, Schedu
     // Enough cycles too, for the errors and the drift test to mean something: an automatic run
     // averages on (looking every W cycles) until the errors of E* and Gamma are resolved.
     finished = pair_per_sphere >= spec.collisions_per_sphere && averaged >= spec.min_averaging_cycles &&
-               averaged % W == 0 && errors_resolved(table, st.averaging_start);
+               (!spec.until_resolved || (averaged % W == 0 && errors_resolved(table, st.averaging_start)));
   else if (spec.target_error > 0) {
     if (averaged >= 2 * W && averaged % W == 0) {
       const auto E = table.column("E");

@@ -16,6 +16,7 @@ enum class RunPhase { Equilibrating, Averaging, Done };
 struct ScheduleSpec {
   double equilibration_cycles = -1;  // < 0: automatic
   double averaging_cycles = 0, collisions_per_sphere = 0, min_averaging_cycles = 50, target_error = 0;
+  bool until_resolved = true;
   double max_cycles = 1e5, window = 20;
   long n = 0;  // spheres
   static ScheduleSpec of(const Scene& scene);

@@ -339,6 +339,9 @@ const std::vector<Key>& keys() {
                      "errors of E* and Gamma are resolved (up to schedule.max_cycles)"));
     k.push_back(real("schedule.min_averaging_cycles", &Scene::min_averaging_cycles, "50", 0, 1e9, false,
                      "with collisions_per_sphere: average at least this many cycles as well"));
+    k.push_back(boolean("schedule.until_resolved", &Scene::until_resolved, "true",
+                        "with collisions_per_sphere: average on until the errors of E* and Gamma are resolved; false: "
+                        "stop at the collision count (a transient, such as an elastic gas heating up, has no mean to resolve)"));
     k.push_back(real("schedule.target_error", &Scene::target_error, "0", 0, 1, false,
                      "average until the relative standard error of E* is below this, and resolved by blocking"));
     k.push_back(real("schedule.max_cycles", &Scene::max_cycles, "1e5", 1, 1e12, false,
