@@ -14,6 +14,7 @@
 #include "engine/initial_state.hpp"
 #include "io/checkpoint.hpp"
 #include "io/outputs.hpp"
+#include "io/sample_thread.hpp"
 #include "pictures/charts.hpp"
 #include "pictures/colour_range.hpp"
 #include "pictures/picture_thread.hpp"
@@ -23,7 +24,6 @@
 #include "run/frame_reporter.hpp"
 #include "run/run_checkpoint.hpp"
 #include "run/sampler.hpp"
-#include "io/sample_thread.hpp"
 #include "run/steady_state.hpp"
 #include "shaker/version.hpp"
 
