@@ -12,7 +12,7 @@ using namespace shaker;
 
 namespace {
 
-// Feeds cycles of E*(k), x_fraction(k) and Gamma(k) to next_step until the schedule is done
+// Feeds cycles of E*(k), x_fraction(k), Gamma(k) (and Z_virial(k), if given) to next_step until the schedule is done
 // (or `limit` cycles), counting `pairs` sphere-sphere collisions a cycle; returns the last step
 // and every cycle at which averaging (re)began.
 struct Played {
@@ -22,7 +22,7 @@ struct Played {
 };
 
 Played play(const ScheduleSpec& spec, const std::function<double(long)>& E, std::uint64_t pairs = 1000,
-            long limit = 100000, std::uint64_t seed = 1) {
+            long limit = 100000, std::uint64_t seed = 1, const std::function<double(long)>& Z = nullptr) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   CycleTable table;
@@ -35,6 +35,7 @@ Played play(const ScheduleSpec& spec, const std::function<double(long)>& E, std:
     row[CycleTable::column_of("E")] = E(k) + 0.01 * noise(rng);
     row[CycleTable::column_of("x_fraction")] = 0.4 + 0.01 * noise(rng);
     row[CycleTable::column_of("Gamma")] = 0.9 + 0.01 * noise(rng);
+    if (Z) row[CycleTable::column_of("Z_virial")] = Z(k) + 0.35 * noise(rng);
     counts.pair += pairs;
     table.append(std::move(row), counts);
     p.last = next_step(spec, table, p.last.state);
@@ -97,6 +98,39 @@ TEST_CASE("schedule: a slow rise the window test misses makes MSER average afres
   CHECK(p.begins.back() > p.begins.front());
   CHECK(p.last.state.restarts == static_cast<int>(p.begins.size()) - 1);
   CHECK(p.cycles - p.begins.back() >= 400);  // a full averaging period after the last restart
+}
+
+TEST_CASE("schedule: a dense state's structure still settling in the virial pressure delays averaging",
+          "[schedule]") {
+  ScheduleSpec spec;
+  spec.window = 20;
+  spec.averaging_cycles = 200;
+  spec.n = 100;
+  // Table 1's run 10, in outline: E* and the x fraction look steady at once (the warm-up used to
+  // end at cycle 40 on them alone), the virial pressure (per-cycle spread 0.35) relaxes by 3
+  // over 40 cycles. Watched as well, its 20-cycle windows pass near cycle 80, 1 cycle's
+  // spread above the steady value, and the first averaged cycles against the second half's
+  // move the start on from there (ten seeds: 90-120).
+  const auto settling = [](long k) { return 15.0 + 3.0 * std::exp(-k / 40.0); };
+  const Played p = play(spec, flat, 1000, 100000, 1, settling);
+  REQUIRE(!p.begins.empty());
+  CHECK(p.begins.back() >= 80);
+  CHECK(p.cycles - p.begins.back() >= 200);
+  CHECK(p.last.state.restarts == static_cast<int>(p.begins.size()) - 1);
+}
+
+TEST_CASE("schedule: a steady series seldom averages afresh", "[schedule]") {
+  ScheduleSpec spec;
+  spec.window = 20;
+  spec.averaging_cycles = 200;
+  spec.n = 100;
+  // The comparisons of the first 20 and 40 averaged cycles with the second half (three
+  // columns, 2.5 sigma each) move a steady run on by 20 cycles: 8 of these 200 white-noise
+  // runs; 20 would be 5 standard deviations of a 4% rate.
+  int moved = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed)
+    moved += play(spec, flat, 1000, 100000, seed, [](long) { return 15.0; }).last.state.restarts > 0;
+  CHECK(moved <= 20);
 }
 
 TEST_CASE("schedule: collisions per sphere, then on until the errors are resolved", "[schedule]") {

@@ -24,9 +24,13 @@ ScheduleSpec ScheduleSpec::of(const Scene& s) {
 
 namespace {
 
-// Do the last 2W cycles show no drift in E and the x fraction (3 sigma, naive errors)?
+// What the warm-up watches: E* and the x-energy fraction, and the virial pressure, in which a
+// dense state's structure shows itself still forming when the energies look settled.
+constexpr const char* kWarmupColumns[] = {"E", "x_fraction", "Z_virial"};
+
+// Do the last 2W cycles show no drift in the warm-up columns (3 sigma, naive errors)?
 bool window_steady(const CycleTable& table, std::size_t w) {
-  for (const char* q : {"E", "x_fraction"}) {
+  for (const char* q : kWarmupColumns) {
     const auto v = table.column(q);
     const std::span<const double> all(v);
     const Estimate a = naive_mean(all.subspan(v.size() - 2 * w, w));
@@ -44,6 +48,33 @@ bool errors_resolved(const CycleTable& table, long start) {
     if (!blocked_mean_resolved(std::span<const double>(v).subspan(static_cast<std::size_t>(start)))) return false;
   }
   return true;
+}
+
+// Do the first averaged cycles still carry the warm-up? The means of the first W, 2W and 4W
+// (as far as the first half reaches) are each compared with the second half's, at
+// kLeadingSigmas, with errors from the second half's variance and autocorrelation time (a
+// transient's tail inside the reference would inflate them). In a dense state the structure
+// (the virial pressure) and with it E* settle over 100-200 cycles while 20-cycle windows of E*
+// and the x fraction look steady from the first 40, and MSER, which trades bias for length,
+// keeps the tail of that transient: 40 seeds of Table 1's run 10 averaged 16.11 in their first
+// 50 cycles against 16.17 in the rest.
+constexpr double kLeadingSigmas = 2.5;
+
+bool leading_transient(const CycleTable& table, long start, long W) {
+  const long averaged = static_cast<long>(table.size()) - start;
+  for (const char* q : kWarmupColumns) {
+    const auto v = table.column(q);
+    const auto series = std::span<const double>(v).subspan(static_cast<std::size_t>(start));
+    const Estimate reference = blocked_mean(series.subspan(series.size() / 2));
+    if (!(reference.error > 0)) continue;
+    const double spread = reference.error * std::sqrt(static_cast<double>(reference.count));  // sigma sqrt(2 tau)
+    for (long lead = W; 2 * lead <= averaged / 2 && lead <= 4 * W; lead *= 2) {
+      const double lead_error = spread / std::sqrt(static_cast<double>(lead));
+      const double lead_mean = naive_mean(series.first(static_cast<std::size_t>(lead))).mean;
+      if (std::abs(lead_mean - reference.mean) > kLeadingSigmas * std::hypot(lead_error, reference.error)) return true;
+    }
+  }
+  return false;
 }
 
 void begin(ScheduleStep& step, long cycle) {
@@ -68,7 +99,7 @@ ScheduleStep next_step(const ScheduleSpec& spec, const CycleTable& table, Schedu
     else if (done >= 2 * W && done % W == 0) start = window_steady(table, static_cast<std::size_t>(W));
     if (!start && done >= spec.max_cycles) {
       st.never_steady = true;
-      st.note = fmt::format("E* and the x-energy fraction still drift after {} cycles (schedule.max_cycles): "
+      st.note = fmt::format("E*, the x-energy fraction or the virial pressure still drift after {} cycles (schedule.max_cycles): "
                             "no steady-state mean is reported", done);
       st.phase = RunPhase::Done;
     }
@@ -102,10 +133,16 @@ ScheduleStep next_step(const ScheduleSpec& spec, const CycleTable& table, Schedu
   }
   if (finished && automatic && done < spec.max_cycles) {
     // The window test can pass on a slow, noisy rise: let MSER decide how much warm-up the
-    // whole record shows, and if that reaches into the averaging, average afresh.
-    const std::size_t d = std::max(mser_truncation(table.column("E")), mser_truncation(table.column("x_fraction")));
+    // whole record shows, and if that reaches into the averaging, average afresh; else move
+    // on by W while the first averaged cycles differ from the second half.
+    std::size_t d = 0;
+    for (const char* q : kWarmupColumns) d = std::max(d, mser_truncation(table.column(q)));
     if (static_cast<long>(d) > st.averaging_start) {
       begin(step, static_cast<long>(d));
+      ++st.restarts;
+      finished = false;
+    } else if (leading_transient(table, st.averaging_start, W)) {
+      begin(step, st.averaging_start + W);
       ++st.restarts;
       finished = false;
     }

@@ -1,9 +1,10 @@
 #pragma once
 // When a run averages and when it stops, decided from its per-cycle table alone, so that the
-// schedule is tested without an engine: equilibrate for a set number of cycles or until E* and
-// the x-energy fraction stop drifting, average until the target (cycles, collisions per sphere
-// or an error), and when the whole record then shows a longer warm-up than was discarded
-// (MSER), average afresh from there.
+// schedule is tested without an engine: equilibrate for a set number of cycles or until E*, the
+// x-energy fraction and the virial pressure stop drifting, average until the target (cycles,
+// collisions per sphere or an error), and when the whole record then shows a longer warm-up
+// than was discarded (MSER, or first averaged cycles unlike the second half), average afresh
+// from there.
 #include <string>
 
 #include "run/cycle_table.hpp"
@@ -26,7 +27,7 @@ struct ScheduleState {
   RunPhase phase = RunPhase::Equilibrating;
   bool averaging_began = false;  // (phase Done does not tell)
   long averaging_start = 0;      // the first averaged cycle
-  int restarts = 0;              // times MSER moved the start of averaging later
+  int restarts = 0;              // times MSER or the leading-cycles test moved the start later
   bool never_steady = false;     // still drifting at max_cycles: no mean
   std::string note;
 };

@@ -331,7 +331,7 @@ const std::vector<Key>& keys() {
                  },
                  true});
     k.push_back(cycles_or_auto("schedule.equilibration", &Scene::equilibration_cycles,
-                               "cycles discarded before averaging; auto: until E* and the x-energy fraction stop drifting"));
+                               "cycles discarded before averaging; auto: until E*, the x-energy fraction and the virial pressure stop drifting"));
     k.push_back(real("schedule.averaging_cycles", &Scene::averaging_cycles, "0", 0, 1e9, false,
                      "cycles averaged (0: decided by collisions_per_sphere or target_error, else 200)"));
     k.push_back(real("schedule.collisions_per_sphere", &Scene::collisions_per_sphere, "0", 0, 1e9, false,
