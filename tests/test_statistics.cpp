@@ -442,3 +442,48 @@ TEST_CASE("blocked_mean_resolved is blocked_mean's resolved, on series that pass
   CHECK(resolved > 5);
   CHECK(refused > 5);
 }
+
+TEST_CASE("chi-square quantiles match the tables, down to one degree of freedom", "[statistics]") {
+  // Abramowitz and Stegun, table 26.8.
+  CHECK(chi2_quantile(0.025, 1) == Approx(0.000982069).epsilon(1e-5));
+  CHECK(chi2_quantile(0.975, 1) == Approx(5.023886).epsilon(1e-6));
+  CHECK(chi2_quantile(0.025, 2) == Approx(0.0506356).epsilon(1e-6));
+  CHECK(chi2_quantile(0.975, 9) == Approx(19.022768).epsilon(1e-6));
+  CHECK(chi2_quantile(0.025, 39) == Approx(23.654324).epsilon(1e-6));
+  CHECK(chi2_quantile(0.975, 39) == Approx(58.120060).epsilon(1e-6));
+}
+
+TEST_CASE("replicas: the mean of their means, an error from their scatter, and how far the quoted errors fall short",
+          "[statistics]") {
+  // Three replicas quoting 0.5 each, their means 1, 2, 3: scatter 1, error 1 / sqrt(3); the
+  // quoted errors are half the scatter, and two degrees of freedom leave that wide open.
+  const std::vector<double> means = {1, 2, 3}, errors = {0.5, 0.5, 0.5};
+  const ReplicaEstimate r = replica_estimate(means, errors);
+  CHECK(r.replicas == 3);
+  CHECK(r.mean == Approx(2.0));
+  CHECK(r.scatter == Approx(1.0));
+  CHECK(r.error == Approx(1 / std::sqrt(3.0)));
+  CHECK(r.quoted == Approx(0.5));
+  CHECK(r.ratio == Approx(2.0));
+  CHECK(r.ratio_low == Approx(2.0 * std::sqrt(2 / 7.377759)).epsilon(1e-6));
+  CHECK(r.ratio_high == Approx(2.0 * std::sqrt(2 / 0.0506356)).epsilon(1e-5));
+  CHECK(replica_estimate(std::vector<double>{1.0}, std::vector<double>{0.1}).error == 0);  // one run: no scatter
+
+  // 40 replicas of 2000 values of an AR(1) series (tau = 9.5): their blocked errors are honest
+  // (this set: ratio 0.89, 0.73-1.15), so the interval holds 1. At 500 values the same seeds
+  // give 0.77: the larger of the two errors errs high on short series.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<double> m, e;
+  for (int k = 0; k < 40; ++k) {
+    std::vector<double> x(2000);
+    double v = noise(rng) / std::sqrt(1 - 0.9 * 0.9);
+    for (double& xi : x) xi = v = 0.9 * v + noise(rng);
+    const Estimate est = blocked_mean(x);
+    m.push_back(est.mean);
+    e.push_back(est.error);
+  }
+  const ReplicaEstimate ar = replica_estimate(m, e);
+  CHECK(ar.ratio_low < 1.0);
+  CHECK(ar.ratio_high > 1.0);
+}

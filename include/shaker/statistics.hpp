@@ -99,6 +99,26 @@ std::size_t settle_index(std::span<const double> values, std::size_t window, dou
 // so this errs long). 0 when the steady part would hold fewer than 4 such windows: too noisy.
 std::size_t settle_window(std::size_t n, double mean_error, std::size_t window, double tolerance);
 
+// Independent replicas of one state (runs that differ only in their seed): the mean of their
+// means, its error from their scatter, which no correlation within a run can hide, and the
+// ratio of that scatter to the mean error the runs quote, with its 95% interval: near 1 the
+// runs' own errors can be trusted at this state; well above 1 they are too small (a slow mode
+// no single run resolves) and `error` is the one to quote. Needs 2 or more replicas.
+struct ReplicaEstimate {
+  std::size_t replicas = 0;
+  double mean = 0;
+  double error = 0;         // scatter / sqrt(replicas)
+  double scatter = 0;       // standard deviation of the replicas' means
+  double quoted = 0;        // the mean of the errors the replicas quote
+  double ratio = 0;         // scatter / quoted (0 when nothing is quoted)
+  double ratio_low = 0, ratio_high = 0;  // its 95% interval, from chi^2 with replicas - 1 degrees
+};
+ReplicaEstimate replica_estimate(std::span<const double> means, std::span<const double> errors);
+
+// The p-quantile of chi^2 with k degrees of freedom (from the incomplete gamma function, to
+// about 1e-14 relative).
+double chi2_quantile(double p, int k);
+
 // MSER (White 1997): the truncation d <= n/2 that minimises sum_{k>=d} (x_k - mean_d)^2 / (n - d)^2,
 // i.e. the warm-up to discard so that what remains has the smallest standard error. Candidates
 // are multiples of `batch`.

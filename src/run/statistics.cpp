@@ -49,6 +49,31 @@ double chi2_quantile_99(int k) {
   return k * c * c * c;
 }
 
+// The regularized lower incomplete gamma function P(a, x): its series below x = a + 1, else 1
+// less the continued fraction of Q (modified Lentz), both to round-off.
+double gamma_p(double a, double x) {
+  if (x <= 0) return 0;
+  const double log_front = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1) {
+    double term = 1 / a, sum = term;
+    for (int k = 1; k < 1000 && std::abs(term) > 1e-17 * std::abs(sum); ++k) sum += term *= x / (a + k);
+    return sum * std::exp(log_front);
+  }
+  const double tiny = 1e-300;
+  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, f = d;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -i * (i - a);
+    b += 2;
+    d = an * d + b;
+    d = 1 / (std::abs(d) < tiny ? tiny : d);
+    c = b + an / c;
+    if (std::abs(c) < tiny) c = tiny;
+    f *= d * c;
+    if (std::abs(d * c - 1) < 1e-16) break;
+  }
+  return 1 - std::exp(log_front) * f;
+}
+
 // The regularized incomplete beta function I_x(a, b) from its continued fraction, evaluated
 // by the modified Lentz method on the side of x where it converges fast.
 double incomplete_beta(double a, double b, double x) {
@@ -345,6 +370,37 @@ double mean_of(std::span<const double> values) {
 }
 
 }  // namespace
+
+double chi2_quantile(double p, int k) {
+  // Bisection on the distribution function P(k/2, x/2), bracketed by doubling.
+  double lo = 0, hi = k + 1.0;
+  while (gamma_p(k / 2.0, hi / 2) < p) hi *= 2;
+  for (int i = 0; i < 200 && hi - lo > 1e-14 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (gamma_p(k / 2.0, mid / 2) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+ReplicaEstimate replica_estimate(std::span<const double> means, std::span<const double> errors) {
+  ReplicaEstimate r;
+  r.replicas = means.size();
+  if (means.size() < 2) return r;
+  const double n = static_cast<double>(means.size());
+  r.mean = mean_of(means);
+  double ss = 0;
+  for (double m : means) ss += (m - r.mean) * (m - r.mean);
+  r.scatter = std::sqrt(ss / (n - 1));
+  r.error = r.scatter / std::sqrt(n);
+  r.quoted = mean_of(errors);
+  if (r.quoted > 0) {
+    const int dof = static_cast<int>(means.size()) - 1;
+    r.ratio = r.scatter / r.quoted;
+    r.ratio_low = r.ratio * std::sqrt(dof / chi2_quantile(0.975, dof));
+    r.ratio_high = r.ratio * std::sqrt(dof / chi2_quantile(0.025, dof));
+  }
+  return r;
+}
 
 Estimate blocked_mean(std::span<const double> values) {
   const double mean = mean_of(values);
