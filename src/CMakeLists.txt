@@ -76,6 +76,7 @@ add_executable(shaker
   cli/main.cpp
   cli/fit_command.cpp
   cli/report.cpp
+  cli/replica_tables.cpp
   cli/render_command.cpp
   cli/figure_command.cpp
   cli/sweep_command.cpp

@@ -85,6 +85,8 @@ add_test(NAME "cli: sweep_table_keeps_what_follows_its_marker"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check-sweep-table.sh $<TARGET_FILE:shaker> ${data})
 add_test(NAME "cli: sweep_csv_quotes_labels_that_hold_commas"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check-sweep-csv.sh $<TARGET_FILE:shaker> ${data})
+add_test(NAME "cli: sweep_over_seeds_pools_each_state's_replicas"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check-sweep-replicas.sh $<TARGET_FILE:shaker> ${data})
 add_test(NAME "cli: sweep_resume_keeps_finished_points_and_continues_interrupted_ones"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check-sweep-resume.sh $<TARGET_FILE:shaker> ${data})
 # --slurm without a cluster: --dry-run's script, --point by hand, --status, --collect, bad input.

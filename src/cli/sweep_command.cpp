@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "io/outputs.hpp"
+#include "replica_tables.hpp"
 #include "report.hpp"
 #include "run/stored_run.hpp"
 #include "run/sweep.hpp"
@@ -134,9 +135,10 @@ Sweep load_sweep(const RunOptions& o) {
 void write_tables(const Sweep& sweep, const std::vector<SweepRow>& rows, const std::string& table,
                   const std::string& header) {
   const std::string title = fmt::format("{} ({} points)", sweep.points.front().scene.name, sweep.points.size());
-  const std::string md = sweep_markdown(rows, title);
+  const std::string md = sweep_markdown(rows, title) + replicas_markdown(rows);
   write_file_atomic(sweep.base / "sweep.csv", sweep_csv(rows));
   write_file_atomic(sweep.base / "sweep.md", md);
+  if (const std::string replicas = replicas_csv(rows); !replicas.empty()) write_file_atomic(sweep.base / "replicas.csv", replicas);
   if (!table.empty()) {
     // What a person wrote below the marker survives the rewrite; the table above it is replaced.
     std::string kept;
