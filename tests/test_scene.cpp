@@ -158,6 +158,37 @@ TEST_CASE("lists make a sweep: product by default, zip on request", "[scene]") {
   CHECK(error_of(seeds, {"schedule.seed=3", "sweep.labels=[\"x\", \"y\"]"}).key == "sweep.labels");
 }
 
+TEST_CASE("sweep.replicas runs every point with that many seeds, from schedule.seed on", "[scene]") {
+  const char* text = "name = \"t\"\n[sweep]\nzip = true\nreplicas = 3\nlabels = [\"run1\", \"run2\"]\n"
+                     "[system]\nrho = [0.1, 0.2]\nN = [100, 500]\n[schedule]\nseed = 7\n";
+  const auto points = parse_scene(text, "s.toml");
+  REQUIRE(points.size() == 6);
+  CHECK(points[0].label == "run1,seed=7");
+  CHECK(points[2].label == "run1,seed=9");
+  CHECK(points[3].label == "run2,seed=7");
+  CHECK(points[4].scene.seed == 8);
+  CHECK(points[4].scene.n == 500);
+  CHECK(points[4].scene.out_dir == std::filesystem::path("out/t/run2,seed=8"));
+  CHECK(points[4].varied.back() == std::pair<std::string, std::string>("schedule.seed", "8"));
+  // The seed is in the settings that name a run (a resumed sweep matches its folders by them).
+  CHECK(std::count(points[4].scene.settings.begin(), points[4].scene.settings.end(), "schedule.seed=8") == 1);
+  // Without other swept keys the points are named by their seed; without schedule.seed they start at 1.
+  const auto plain = parse_scene("name = \"p\"\n[sweep]\nreplicas = 2\n", "s.toml");
+  REQUIRE(plain.size() == 2);
+  CHECK(plain[1].label == "seed=2");
+  CHECK(plain[1].scene.seed == 2);
+  CHECK(plain[1].scene.out_dir == std::filesystem::path("out/p/seed=2"));
+  CHECK(parse_scene("name = \"p\"\n[sweep]\nreplicas = 1\n", "s.toml").size() == 1);
+  // --set sweep.replicas=4 on a plain scene.
+  CHECK(parse_scene("name = \"p\"\n", "s.toml", {"sweep.replicas=4"}).size() == 4);
+  // A seed list and replicas at once, or a count that is not a whole number >= 1, are refused.
+  const auto listed = error_of("[sweep]\nreplicas = 2\n[schedule]\nseed = [1, 2]\n");
+  CHECK(listed.key == "sweep.replicas");
+  CHECK_THAT(listed.reason, Catch::Contains("schedule.seed is swept already"));
+  CHECK(error_of("[sweep]\nreplicas = 0\n").key == "sweep.replicas");
+  CHECK(error_of("[sweep]\nreplicas = 2.5\n").key == "sweep.replicas");
+}
+
 TEST_CASE("every scene key is documented in docs/scenes.md", "[scene]") {
   std::ifstream in(SHAKER_SOURCE_DIR "/docs/scenes.md");
   REQUIRE(in);

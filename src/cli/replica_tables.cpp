@@ -15,7 +15,7 @@ constexpr const char* kSeedKey = "schedule.seed";
 
 // One state's replicas: the sweep's rows with the same swept values but the seed.
 struct State {
-  std::string name;  // "eps=0.9, rho=0.4", or "all" when the seed is the only swept key
+  std::string name;  // "run10" (its points' label less the seed), "eps=0.9, rho=0.4", or "all"
   std::vector<const SweepRow*> rows;
 };
 
@@ -25,12 +25,17 @@ std::vector<State> states(const std::vector<SweepRow>& rows) {
   for (const auto& row : rows) {
     const bool seeded = std::any_of(row.varied.begin(), row.varied.end(), [](const auto& kv) { return kv.first == kSeedKey; });
     if (!seeded) continue;
-    std::string name;
+    std::string values;  // what the state's points share
     for (const auto& [key, value] : row.varied)
-      if (key != kSeedKey) name += fmt::format("{}{}={}", name.empty() ? "" : ", ", key.substr(key.rfind('.') + 1), value);
-    if (name.empty()) name = "all";
-    const auto [it, fresh] = index.emplace(name, out.size());
-    if (fresh) out.push_back({name, {}});
+      if (key != kSeedKey) values += fmt::format("{}{}={}", values.empty() ? "" : ", ", key.substr(key.rfind('.') + 1), value);
+    const auto [it, fresh] = index.emplace(values, out.size());
+    if (fresh) {
+      // Named as its points are, less their seed ("run10" for "run10,seed=3"), else by its values.
+      const auto seed = std::find_if(row.varied.begin(), row.varied.end(), [](const auto& kv) { return kv.first == kSeedKey; });
+      const std::string suffix = ",seed=" + seed->second;
+      const bool labelled = row.label.size() > suffix.size() && row.label.ends_with(suffix);
+      out.push_back({labelled ? row.label.substr(0, row.label.size() - suffix.size()) : values.empty() ? "all" : values, {}});
+    }
     out[it->second].rows.push_back(&row);
   }
   std::erase_if(out, [](const State& s) { return s.rows.size() < 2; });

@@ -692,6 +692,7 @@ std::vector<SweepPoint> parse_scene(const std::string& text, const std::string& 
 
   // Sweep axes: list values of keys that are not lists themselves.
   bool zip = false;
+  std::int64_t replicas = 1;  // seeds per point: schedule.seed, seed + 1, ...
   std::vector<std::string> labels;
   std::vector<std::size_t> axes;
   for (std::size_t k = 0; k < leaves.size(); ++k) {
@@ -708,8 +709,12 @@ std::vector<SweepPoint> parse_scene(const std::string& text, const std::string& 
         if (!x) throw SceneError(origin(name), name, "expected a list of strings");
         labels.push_back(*x);
       }
+    } else if (name == "sweep.replicas") {
+      auto r = node->value_exact<std::int64_t>();
+      if (!r || *r < 1 || *r > 100000) throw SceneError(origin(name), name, "expected a whole number of seeds per point, 1 to 100000");
+      replicas = *r;
     } else if (name.rfind("sweep.", 0) == 0) {
-      throw SceneError(origin(name), name, "unknown key (sweep takes zip and labels)");
+      throw SceneError(origin(name), name, "unknown key (sweep takes zip, labels and replicas)");
     } else if (node->is_array()) {
       const Key* key = find_key(name);
       if (!key) throw SceneError(origin(name), name, "unknown key" + suggestion(name));
@@ -737,34 +742,62 @@ std::vector<SweepPoint> parse_scene(const std::string& text, const std::string& 
     labels.clear();
   }
 
-  std::vector<SweepPoint> out;
-  for (std::size_t p = 0; p < points; ++p) {
-    auto point_leaves = leaves;
-    SweepPoint sp;
-    std::size_t rest = p;
-    for (std::size_t a : axes) {
-      const auto* list = leaves[a].second->as_array();
-      const std::size_t idx = zip ? p : rest % list->size();
-      if (!zip) rest /= list->size();
-      point_leaves[a].second = list->get(idx);
-      sp.varied.emplace_back(leaves[a].first, value_text(*list->get(idx)));
+  // sweep.replicas = R runs every point with R seeds, schedule.seed on: the seed becomes one
+  // more swept key, so the sweep's tables pool each point's replicas (replicas.csv).
+  const auto seed_leaf = std::find_if(leaves.begin(), leaves.end(), [](const auto& l) { return l.first == "schedule.seed"; });
+  std::vector<toml::table> seed_tables;
+  if (replicas > 1) {
+    if (seed_leaf != leaves.end() && seed_leaf->second->is_array())
+      throw SceneError(origin("sweep.replicas"), "sweep.replicas", "schedule.seed is swept already: give one or the other");
+    std::int64_t first = 1;
+    if (seed_leaf != leaves.end()) {
+      const auto v = seed_leaf->second->value_exact<std::int64_t>();
+      if (!v || *v < 0) throw SceneError(origin("schedule.seed"), "schedule.seed", "expected a whole number >= 0");
+      first = *v;
     }
-    sp.scene = build_scene(point_leaves, file, set_keys);
-    for (const auto& [key, node] : point_leaves)
-      if (key.rfind("sweep.", 0) != 0) sp.scene.settings.push_back(key + "=" + toml_text(*node));
-    if (!labels.empty()) sp.label = labels[p];
-    else if (axes.empty()) sp.label = sp.scene.name;
-    else {
-      std::vector<std::string> parts;
-      for (const auto& [k, v] : sp.varied) parts.push_back(k.substr(k.rfind('.') + 1) + "=" + v);
-      sp.label = fmt::format("{}", fmt::join(parts, ","));
-    }
-    if (points > 1) {
-      // Each point writes into its own folder below the scene's.
-      sp.scene.out_dir = sp.scene.out_dir / sp.label;
-    }
-    out.push_back(std::move(sp));
+    if (first > std::numeric_limits<std::int64_t>::max() - replicas)
+      throw SceneError(origin("sweep.replicas"), "sweep.replicas", "the seeds would pass the largest schedule.seed");
+    for (std::int64_t r = 0; r < replicas; ++r) seed_tables.push_back(toml::table{{"v", first + r}});
   }
+  const std::size_t seed_index = seed_leaf == leaves.end() ? leaves.size() : static_cast<std::size_t>(seed_leaf - leaves.begin());
+
+  std::vector<SweepPoint> out;
+  const std::size_t runs = points * static_cast<std::size_t>(replicas);
+  for (std::size_t p = 0; p < points; ++p)
+    for (std::size_t r = 0; r < static_cast<std::size_t>(replicas); ++r) {
+      auto point_leaves = leaves;
+      SweepPoint sp;
+      std::size_t rest = p;
+      for (std::size_t a : axes) {
+        const auto* list = leaves[a].second->as_array();
+        const std::size_t idx = zip ? p : rest % list->size();
+        if (!zip) rest /= list->size();
+        point_leaves[a].second = list->get(idx);
+        sp.varied.emplace_back(leaves[a].first, value_text(*list->get(idx)));
+      }
+      if (replicas > 1) {
+        const toml::node* seed = seed_tables[r].get("v");
+        if (seed_index < point_leaves.size()) point_leaves[seed_index].second = seed;
+        else point_leaves.emplace_back("schedule.seed", seed);
+        sp.varied.emplace_back("schedule.seed", value_text(*seed));
+      }
+      sp.scene = build_scene(point_leaves, file, set_keys);
+      for (const auto& [key, node] : point_leaves)
+        if (key.rfind("sweep.", 0) != 0) sp.scene.settings.push_back(key + "=" + toml_text(*node));
+      const std::string seed_part = replicas > 1 ? "seed=" + sp.varied.back().second : "";
+      if (!labels.empty()) sp.label = labels[p] + (replicas > 1 ? "," + seed_part : "");
+      else if (axes.empty()) sp.label = replicas > 1 ? seed_part : sp.scene.name;
+      else {
+        std::vector<std::string> parts;
+        for (const auto& [k, v] : sp.varied) parts.push_back(k.substr(k.rfind('.') + 1) + "=" + v);
+        sp.label = fmt::format("{}", fmt::join(parts, ","));
+      }
+      if (runs > 1) {
+        // Each point writes into its own folder below the scene's.
+        sp.scene.out_dir = sp.scene.out_dir / sp.label;
+      }
+      out.push_back(std::move(sp));
+    }
   return out;
 }
 
