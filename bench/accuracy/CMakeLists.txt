@@ -10,3 +10,7 @@ if(TARGET shaker_render)
   add_dependencies(error_vs_time shaker_render)
   target_compile_definitions(error_vs_time PRIVATE SHAKER_RENDER_MODULE_PATH="$<TARGET_FILE:shaker_render>")
 endif()
+# A long run's stretches: do the errors an n-cycle run quotes match the scatter of n-cycle means?
+add_executable(stretch_errors stretch_errors.cpp)
+target_link_libraries(stretch_errors PRIVATE shaker_core)
+set_target_properties(stretch_errors PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
