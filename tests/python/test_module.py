@@ -132,6 +132,11 @@ def test_a_sweep_file_gives_its_points():
     assert str(sweep[-1].scene.out_dir) == os.path.join("out", "tiny_sweep", "rho=0.4")
     assert len(shaker.Sweep.from_dict({"system.rho": [0.1, 0.2], "system.eps": [0.8, 0.9, 1.0]})) == 6
     assert len(shaker.Sweep.from_toml("[system]\nrho = 0.5\n")) == 1
+    # sweep.replicas: every point with that many seeds, the seed one more swept key.
+    replicas = shaker.Sweep.from_file(os.path.join(DATA, "tiny_sweep.toml"), set={"sweep.replicas": 2})
+    assert [p.label for p in replicas] == ["rho=0.2,seed=1", "rho=0.2,seed=2", "rho=0.4,seed=1", "rho=0.4,seed=2"]
+    assert [p.scene.settings["schedule.seed"] for p in replicas] == [1, 2, 1, 2]
+    assert replicas[3].varied == {"system.rho": 0.4, "schedule.seed": 2}
 
 
 def test_keyboard_interrupt_leaves_a_run_that_the_command_line_resumes_bit_for_bit(cli, work):
