@@ -2,8 +2,11 @@
 """Table 1 with 8 seeds a point: per run, the pooled means with errors from the seeds' scatter
 and the ratio of that scatter to the errors the runs quote, from a sweep's replicas.csv:
     ./build/shaker sweep scenes/table1.toml -j 2 --set sweep.replicas=8 --out out/table1_replicas
-    /usr/bin/python3 scripts/table1_replicas.py out/table1_replicas > docs/results/table1_replicas.md"""
-import csv, math, os, sys
+    /usr/bin/python3 scripts/table1_replicas.py out/table1_replicas docs/results/table1_replicas.md
+It rewrites the file above its marker line and keeps what follows (the notes on the table)."""
+import contextlib, csv, io, math, os, sys
+
+MARKER = "<!-- scripts/table1_replicas.py rewrites what is above this line and keeps what follows -->"
 
 
 def with_error(value, error):
@@ -13,7 +16,7 @@ def with_error(value, error):
     return f"{value:.{digits}f} ± {error:.{digits}f}"
 
 
-def main(folder):
+def table(folder):
     rows = list(csv.DictReader(open(os.path.join(folder, "replicas.csv"))))
     points = {r["label"]: r for r in csv.DictReader(open(os.path.join(folder, "sweep.csv")))}
     by_run = {}
@@ -51,5 +54,17 @@ def main(folder):
           " at honest errors (2.5% each).")
 
 
+def main(folder, path):
+    kept = ""
+    if os.path.exists(path):
+        text = open(path).read()
+        if MARKER in text:
+            kept = text[text.index(MARKER) + len(MARKER):]
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        table(folder)
+    open(path, "w").write(out.getvalue() + "\n" + MARKER + (kept if kept else "\n"))
+
+
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], sys.argv[2])
