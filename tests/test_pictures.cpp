@@ -18,6 +18,7 @@
 #include "io/h5md_reader.hpp"
 #include "shaker/render_plugin.hpp"
 #include "shaker/run.hpp"
+#include "pictures/colour_range.hpp"
 #include "pictures/run_plot.hpp"
 
 using namespace shaker;
@@ -234,6 +235,17 @@ TEST_CASE("the automatic colour range is the 99th percentile rounded up to a rou
   CHECK(top({0.0f, 0.0f}) == 1.0);  // nothing moves: a range that still maps every value
   CHECK(top({}) == 1.0);
   CHECK(top({0.0031f}) == Approx(0.004));
+}
+
+TEST_CASE("a mixture's first-frame colour range weighs each sphere's mass, as its colours do", "[pictures]") {
+  // 100 spheres at unit speed: energy 1/2 each, or 2 for the 4-times heavier half; the 99th
+  // percentile is then the heavy spheres' 2. The box frame removes its velocity along x.
+  const std::vector<Vec3> v(100, Vec3(0, 1, 0));
+  std::vector<float> masses(100, 1.0f);
+  for (std::size_t i = 50; i < 100; ++i) masses[i] = 4.0f;
+  CHECK(first_frame_colour_top(v, 0.0, {}) == Approx(0.5));
+  CHECK(first_frame_colour_top(v, 0.0, masses) == Approx(2.0));
+  CHECK(first_frame_colour_top(std::vector<Vec3>(100, Vec3(3, 0, 0)), 3.0, masses) == 1.0);  // at rest in the box
 }
 
 TEST_CASE("run.h5 that is missing or not HDF5 gives a message, not a crash", "[pictures]") {

@@ -43,8 +43,10 @@ double colour_range_top(const H5mdReader& reader, const std::vector<std::size_t>
     const std::size_t k = drawn[j];
     reader.read_frame(k, position, velocity, spin);
     const Vec3 frame_velocity(box_frame ? run.frame_box_v[k] : 0.0, 0, 0);
-    for (std::size_t i = j % stride; i < n; i += stride)
-      energies.push_back(static_cast<float>(0.5 * (velocity[i] - frame_velocity).squaredNorm()));
+    for (std::size_t i = j % stride; i < n; i += stride) {
+      const double m = run.info.masses.empty() ? 1.0 : run.info.masses[i];
+      energies.push_back(static_cast<float>(0.5 * m * (velocity[i] - frame_velocity).squaredNorm()));
+    }
   }
   return energy_range_top(energies);
 }

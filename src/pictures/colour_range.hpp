@@ -11,9 +11,9 @@ namespace shaker {
 // What the colour bar says of such a range.
 inline constexpr const char* kFirstFrameColourNote = "99th percentile\nof its first frame";
 
-// The top of the range for spheres with these velocities, their energies taken relative to a
-// frame moving at frame_vx along x (0: the lab; the box's velocity: the box frame), as the
-// render plugin computes them.
-double first_frame_colour_top(const std::vector<Vec3>& velocity, double frame_vx);
+// The top of the range for spheres with these velocities and masses (empty: all 1), their
+// energies 1/2 m v^2 taken relative to a frame moving at frame_vx along x (0: the lab; the box's
+// velocity: the box frame), as the render plugin computes them.
+double first_frame_colour_top(const std::vector<Vec3>& velocity, double frame_vx, const std::vector<float>& masses);
 
 }  // namespace shaker

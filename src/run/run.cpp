@@ -144,7 +144,10 @@ void Run::start_engine(const CheckpointReader* resume) {
   if (scene_.frames_every > 0 && !hooks_.skip_render_plugin && !chosen) {
     std::vector<Vec3> v;
     sim_->velocities(v);
-    parts_.colour_top = first_frame_colour_top(v, scene_.render.energy_frame == "box" ? sim_->box().V(0.0) : 0.0);
+    // A mixture's spheres weigh their species' mass, as the renderer colours them.
+    const RunInfo info = run_info(sim_->config(), scene_.name, scene_.out_dir);
+    parts_.colour_top =
+        first_frame_colour_top(v, scene_.render.energy_frame == "box" ? sim_->box().V(0.0) : 0.0, info.masses);
   }
 }
 
