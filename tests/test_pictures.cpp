@@ -5,6 +5,7 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -181,6 +182,63 @@ TEST_CASE("run.h5 read back: the parameters render needs and the stored frames",
   for (const Vec3& p : position) inside = inside && p.minCoeff() >= 0.5 - 1e-9 && p.maxCoeff() <= s.box_side() - 0.5 + 1e-9;
   CHECK(inside);
   CHECK_THROWS_WITH(reader.read_frame(9, position, velocity, spin), Catch::Contains("does not exist"));
+}
+
+TEST_CASE("run.h5 stores each sphere's mass and diameter, and render reads them back", "[pictures]") {
+  // One species: sigma = m = 1 for every sphere.
+  Scene one = scene_from(kTiny, {"output.trajectory_every=1"});
+  one.out_dir = fresh_dir("h5-one-species");
+  run_scene(one);
+  const H5mdReader one_reader(one.out_dir / "run.h5");
+  const StoredRunInfo& plain = one_reader.run();
+  REQUIRE(plain.info.masses.size() == 60);
+  CHECK(std::all_of(plain.info.masses.begin(), plain.info.masses.end(), [](float m) { return m == 1.0f; }));
+  CHECK(std::all_of(plain.info.radii.begin(), plain.info.radii.end(), [](float a) { return a == 0.5f; }));
+  // Two species: the file tells them apart without the scene (shaker render draws them so).
+  Scene mix = scene_from(R"(
+[system]
+packing_fraction = 0.2
+eps = 0.9
+[species.A]
+N = 30
+[species.B]
+N = 20
+sigma = 1.5
+m = 3
+[shaker]
+lambda = 0.5
+[initial]
+placement = "random"
+[schedule]
+equilibration = 0
+averaging_cycles = 1
+samples_per_cycle = 4
+[output]
+histograms = false
+trajectory_every = 1
+)");
+  mix.out_dir = fresh_dir("h5-two-species");
+  run_scene(mix);
+  const H5mdReader mix_reader(mix.out_dir / "run.h5");
+  const StoredRunInfo& stored = mix_reader.run();
+  REQUIRE(stored.info.masses.size() == 50);
+  REQUIRE(stored.info.radii.size() == 50);
+  CHECK(std::count(stored.info.masses.begin(), stored.info.masses.end(), 3.0f) == 20);
+  CHECK(std::count(stored.info.radii.begin(), stored.info.radii.end(), 0.75f) == 20);
+  for (std::size_t i = 0; i < 50; ++i) CHECK((stored.info.masses[i] == 3.0f) == (stored.info.radii[i] == 0.75f));
+  // The energies render prints and plots from a stored frame weigh the masses as the run did:
+  // at t = 1, a sample and a frame both, they are timeseries.csv's (printed to 10 digits).
+  std::vector<Vec3> position, velocity, spin;
+  const std::size_t last = stored.frame_times.size() - 1;
+  REQUIRE(stored.frame_times[last] == 1.0);
+  mix_reader.read_frame(last, position, velocity, spin);
+  const EnergySample e = stored_frame_energies(stored, last, velocity, spin);
+  const CsvTable series = read_csv(mix.out_dir / "timeseries.csv");
+  const std::size_t row = series.rows() - 1;
+  REQUIRE(series.column("time")[row] == 1.0);
+  CHECK(e.total() == Approx(series.column("E")[row]).epsilon(1e-9));
+  CHECK(e.lab.x() == Approx(series.column("E_xx")[row]).epsilon(1e-9));
+  CHECK(e.com.x() == Approx(series.column("E_com_xx")[row]).epsilon(1e-9));
 }
 
 // Every value of a one-dimensional dataset of run.h5, as doubles.

@@ -17,6 +17,7 @@ namespace shaker::h5md {
 
 inline constexpr const char* time_unit = "cycle";
 inline constexpr const char* length_unit = "sigma";
+inline constexpr const char* mass_unit = "mass";
 inline constexpr const char* velocity_unit = "sigma cycle-1";
 inline constexpr const char* angular_velocity_unit = "rad cycle-1";
 inline constexpr const char* energy_unit = "mass sigma+2 cycle-2";

@@ -2,6 +2,8 @@
 
 #include <H5Cpp.h>
 
+#include <tuple>
+
 #include <fmt/format.h>
 
 #include "shaker/scene.hpp"
@@ -102,6 +104,18 @@ H5mdReader::H5mdReader(const std::filesystem::path& run_h5) : impl_(std::make_un
     m.run.phase = real_attribute(params, "phase", 0);
     if (info.n <= 0 || info.box_side <= 0) throw std::runtime_error("/parameters lacks N or L");
 
+    // Each sphere's mass and diameter (files before they were stored: one species, 1 and 1).
+    for (const auto& [path, target, scale] : {std::tuple{"particles/all/mass", &info.masses, 1.0},
+                                              std::tuple{"particles/all/diameter", &info.radii, 0.5}}) {
+      if (!path_exists(m.file, path)) continue;
+      H5::DataSet set = m.file.openDataSet(path);
+      std::vector<double> column(static_cast<std::size_t>(set.getSpace().getSimpleExtentNpoints()));
+      if (column.size() != static_cast<std::size_t>(info.n))
+        throw std::runtime_error(fmt::format("{} holds {} values, not N = {}", path, column.size(), info.n));
+      set.read(column.data(), H5::PredType::NATIVE_DOUBLE);
+      for (double v : column) target->push_back(static_cast<float>(scale * v));
+    }
+
     m.position = m.file.openDataSet("particles/all/position/value");
     m.velocity = m.file.openDataSet("particles/all/velocity/value");
     m.has_spin = path_exists(m.file, "particles/all/angular_velocity/value");
@@ -159,17 +173,27 @@ EnergySample stored_frame_energies(const StoredRunInfo& run, std::size_t k, cons
   e.time = run.frame_times[k];
   e.box_x = run.frame_box_x[k];
   e.box_v = run.frame_box_v[k];
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3& v : velocity) mean += v;
-  mean /= static_cast<double>(velocity.size());
-  const Vec3 box_velocity(e.box_v, 0, 0);
-  for (const Vec3& v : velocity) {
-    e.lab += 0.5 * v.cwiseProduct(v);
-    e.box += 0.5 * (v - box_velocity).cwiseProduct(v - box_velocity);
-    e.com += 0.5 * (v - mean).cwiseProduct(v - mean);
+  // Each sphere weighs its mass (a mixture's, stored in the file; else 1): energies 1/2 m v^2,
+  // the centre of mass moving at sum m v / sum m, moments of inertia q m a^2.
+  const auto mass = [&](std::size_t i) { return run.info.masses.size() == velocity.size() ? double{run.info.masses[i]} : 1.0; };
+  Vec3 momentum = Vec3::Zero();
+  double total = 0;
+  for (std::size_t i = 0; i < velocity.size(); ++i) {
+    momentum += mass(i) * velocity[i];
+    total += mass(i);
   }
-  const double inertia = run.info.inertia_q * run.info.radius * run.info.radius;
-  for (const Vec3& w : spin) e.rot += 0.5 * inertia * w.cwiseProduct(w);
+  const Vec3 mean = momentum / total;
+  const Vec3 box_velocity(e.box_v, 0, 0);
+  for (std::size_t i = 0; i < velocity.size(); ++i) {
+    const Vec3& v = velocity[i];
+    e.lab += 0.5 * mass(i) * v.cwiseProduct(v);
+    e.box += 0.5 * mass(i) * (v - box_velocity).cwiseProduct(v - box_velocity);
+    e.com += 0.5 * mass(i) * (v - mean).cwiseProduct(v - mean);
+  }
+  for (std::size_t i = 0; i < spin.size(); ++i) {
+    const double a = run.info.radii.size() == spin.size() ? double{run.info.radii[i]} : run.info.radius;
+    e.rot += 0.5 * (run.info.inertia_q * a * a * mass(i)) * spin[i].cwiseProduct(spin[i]);
+  }
   const double n = static_cast<double>(velocity.size());
   e.lab /= n;
   e.box /= n;

@@ -7,6 +7,9 @@
 //   particles/all/box               edges [frames][3][3] (the cube L, time-dependent so that every
 //                                   particle frame has its box), displacement and velocity
 //                                   [frames][3] (X(t), 0, 0) and (V(t), 0, 0): the box's motion
+//   particles/all/mass              each sphere's mass [N], time-independent (a dataset, as H5MD
+//                                   allows), and particles/all/diameter [N] (not an H5MD element,
+//                                   in sigma): what a mixture is drawn and weighed with
 //   observables/*                   energies and box_x at every sample (their own step, time)
 //
 // A frame at the time of the last one (the final state after a periodic frame at the same
@@ -14,6 +17,7 @@
 #include <H5Cpp.h>
 
 #include <cmath>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -283,6 +287,18 @@ H5mdWriter::H5mdWriter(const Scene& scene, const RunInfo& info) : impl_(std::mak
   h5md::set_frame(m.displacement->value(), "lab");
   m.box_velocity = std::make_unique<Element>(box, "velocity", std::vector<hsize_t>{3}, h5md::velocity_unit, m.position.get());
   h5md::set_frame(m.box_velocity->value(), "lab");
+
+  // Fixed per sphere: a time-independent element is a bare dataset.
+  for (const auto& [name, values, scale, unit] : {std::tuple{"mass", &info.masses, 1.0, h5md::mass_unit},
+                                                  std::tuple{"diameter", &info.radii, 2.0, h5md::length_unit}}) {
+    std::vector<double> column(static_cast<std::size_t>(m.n), 1.0);  // one species: sigma = m = 1
+    if (values->size() == column.size())
+      for (std::size_t i = 0; i < column.size(); ++i) column[i] = scale * (*values)[i];
+    const hsize_t count = column.size();
+    H5::DataSet set = all.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &count));
+    set.write(column.data(), H5::PredType::NATIVE_DOUBLE);
+    h5md::set_unit(set, unit);
+  }
 
   m.observables = m.file->createGroup("observables");
   for (const Impl::Observable& o : Impl::kObservables)  // the first finds no clock to link to: it is the clock

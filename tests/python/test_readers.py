@@ -63,6 +63,12 @@ def test_mdanalysis_reads_every_frame_with_the_positions_h5py_reads(smooth_run):
         assert ts.time == time[k]
         assert ts.data["step"] == step[k]
         np.testing.assert_allclose(ts.dimensions, [L, L, L, 90, 90, 90], rtol=1e-7)  # the box at every frame
+    # Each sphere's mass and diameter, time-independent, as the README adds them to the universe.
+    with h5py.File(smooth_run / "run.h5", "r") as f:
+        assert f["particles/all/mass"].attrs["unit"] == "mass" and f["particles/all/diameter"].attrs["unit"] == "sigma"
+        u.add_TopologyAttr("masses", f["particles/all/mass"][:])
+        u.add_TopologyAttr("radii", f["particles/all/diameter"][:] / 2)
+    assert u.atoms.total_mass() == len(u.atoms) and set(u.atoms.radii) == {0.5}  # one species: sigma = m = 1
 
 
 def test_mdanalysis_reads_a_rough_run_and_h5py_its_angular_velocities(rough_run):
