@@ -70,10 +70,6 @@ std::vector<Line> lines(const State& s) {
   return out;
 }
 
-std::string csv_field(const std::string& text) {
-  return text.find_first_of(",\"") == std::string::npos ? text : "\"" + text + "\"";
-}
-
 }  // namespace
 
 std::string replicas_csv(const std::vector<SweepRow>& rows) {

@@ -173,7 +173,6 @@ std::string run_report(const RunResult& r) {
   return out;
 }
 
-namespace {
 // A CSV field as RFC 4180 has it: quoted when it holds a comma, a quote or a line break
 // (a sweep's labels join its keys with commas; a failed run's status is a message).
 std::string csv_field(const std::string& text) {
@@ -182,6 +181,8 @@ std::string csv_field(const std::string& text) {
   for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   return quoted + "\"";
 }
+
+namespace {
 // Sweeps with rough points get the rotational columns too.
 bool any_rough(const std::vector<SweepRow>& rows) {
   return std::any_of(rows.begin(), rows.end(), [](const SweepRow& row) { return row.result.scene.rough(); });

@@ -11,6 +11,9 @@ namespace shaker {
 // "12.345 ± 0.012": the error to two significant figures, the mean to the same decimal.
 std::string format_estimate(const Estimate& e);
 std::string run_report(const RunResult& r);
+// A CSV field as RFC 4180 has it: quoted (its quotes doubled) when it holds a comma, a quote or
+// a line break.
+std::string csv_field(const std::string& text);
 
 struct SweepRow {
   std::string label;
