@@ -253,7 +253,7 @@ std::string sweep_markdown(const std::vector<SweepRow>& rows, const std::string&
   const auto swept = swept_columns(rows, rough);
   std::string swept_heading, swept_rule;
   for (const auto& key : swept) {
-    swept_heading += " " + column_heading(key, swept) + " |";
+    swept_heading += fmt::format(" {} |", column_heading(key, swept));  // (" " + string trips GCC 12 -Wrestrict)
     swept_rule += "---|";
   }
   out += std::string("| run | N | λ | ρ |") + (rough ? " β | β_w |" : "") + swept_heading + " E* | T* | E_xx* | E_yy* | E_zz* | Γ |" +
