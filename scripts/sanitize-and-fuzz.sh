@@ -45,8 +45,9 @@ wait "$rest" || failed=1
 # A fuzzer's report of a crash comes before its final statistics: show both when it fails.
 run_fuzzer() {
   local log="$1"; shift
-  if "$@" >"$log" 2>&1; then tail -n 12 "$log"; return 0; fi
-  local status=$?
+  local status=0
+  "$@" >"$log" 2>&1 || status=$?  # (after `if cmd; then ...; fi`, $? is the if's 0, not cmd's)
+  if [ "$status" = 0 ]; then tail -n 12 "$log"; return 0; fi
   grep -m 60 -E "runtime error|ERROR|SUMMARY|^ *#[0-9]+ |Test unit written|Base64" "$log" || true
   tail -n 8 "$log"
   return "$status"

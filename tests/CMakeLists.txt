@@ -172,6 +172,8 @@ set_tests_properties("cli: shell_under_tmux" "cli: view_under_xvfb" PROPERTIES S
 expect_shaker(fuzz_bad_table_key 1 "" "bad_table_key\\.toml: line 24: .*parsing key" run ${data}/fuzz/bad_table_key.toml)
 expect_shaker(fuzz_bad_unicode_value 1 "" "bad_unicode_value\\.toml: line 6: .*parsing value" run ${data}/fuzz/bad_unicode_value.toml)
 expect_shaker(fuzz_huge_whole_float 1 "" "huge_whole_float\\.toml: system\\.N: .* is outside \\[1, " run ${data}/fuzz/huge_whole_float.toml)
+# Four of Table 1's 27-value lists without sweep.zip: 531441 points, 10 s to build, refused at once.
+expect_shaker(fuzz_huge_sweep 1 "" "huge_sweep\\.toml: schedule\\.collisions_per_sphere: the sweep would have 531441 points \\(27 x 27 x 27 x 27\\)" sweep ${data}/fuzz/huge_sweep.toml --collect)
 
 # Checkpoints from the command line: SIGINT and SIGTERM mid-run, then --resume, bit for bit.
 add_test(NAME "cli: signal_then_resume"

@@ -187,6 +187,15 @@ TEST_CASE("sweep.replicas runs every point with that many seeds, from schedule.s
   CHECK_THAT(listed.reason, Catch::Contains("schedule.seed is swept already"));
   CHECK(error_of("[sweep]\nreplicas = 0\n").key == "sweep.replicas");
   CHECK(error_of("[sweep]\nreplicas = 2.5\n").key == "sweep.replicas");
+  // A sweep of more than 10000 points is refused before any is built, lists or replicas.
+  CHECK_THAT(error_of("[sweep]\nreplicas = 20000\n").reason, Catch::Contains("20000 points (20000 replicas)"));
+  const auto big = error_of("[sweep]\nreplicas = 2\n[system]\nrho = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95]\n"
+                            "eps = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95]\n"
+                            "eps_w = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95]\n"
+                            "[shaker]\nlambda = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95]\n");
+  CHECK_THAT(big.reason, Catch::Contains("20000 points (10 x 10 x 10 x 10 x 2 replicas)"));
+  CHECK_THAT(big.reason, Catch::Contains("sweep.zip = true"));
+  CHECK(parse_scene("[system]\nrho = [0.1, 0.2]\n[sweep]\nreplicas = 5000\n", "s.toml").size() == 10000);
 }
 
 TEST_CASE("every scene key is documented in docs/scenes.md", "[scene]") {

@@ -736,6 +736,26 @@ std::vector<SweepPoint> parse_scene(const std::string& text, const std::string& 
   } else {
     for (std::size_t a : axes) points *= leaves[a].second->as_array()->size();
   }
+  // Every point is a scene built here, and a product of long lists grows fast (four lists of
+  // Table 1's 27 values without sweep.zip are 531441 points, 10 s to build): refuse a sweep no
+  // machine here would run, before building it (counted in floating point: no overflow).
+  constexpr double kMostPoints = 10000;
+  double total = static_cast<double>(replicas);
+  std::vector<std::string> factors;
+  for (std::size_t a : axes) {
+    const std::size_t size = leaves[a].second->as_array()->size();
+    if (!zip || a == axes.front()) total *= static_cast<double>(size);
+    if (!zip) factors.push_back(fmt::format("{}", size));
+  }
+  if (zip) factors.push_back(fmt::format("{} zipped", points));
+  if (replicas > 1) factors.push_back(fmt::format("{} replicas", replicas));
+  if (total > kMostPoints) {
+    const std::string key = axes.empty() ? std::string("sweep.replicas") : leaves[axes[0]].first;
+    throw SceneError(origin(key), key,
+                     fmt::format("the sweep would have {:.0f} points ({}), more than the {:.0f} it may hold{}", total,
+                                 fmt::join(factors, " x "), kMostPoints,
+                                 zip || axes.size() < 2 ? "" : " (sweep.zip = true reads lists of one length in parallel)"));
+  }
   if (!labels.empty() && labels.size() != points) {
     if (!reshaped || labels_set)
       throw SceneError(origin("sweep.labels"), "sweep.labels", fmt::format("has {} labels for {} points", labels.size(), points));
