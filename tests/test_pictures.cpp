@@ -164,6 +164,10 @@ TEST_CASE("run.h5 read back: the parameters render needs and the stored frames",
   CHECK(run.law == ShakerLaw::Sawtooth);
   CHECK(run.phase == 0.1);
   CHECK_FALSE(run.info.rough);
+  // One species: sigma = m = 1 for every sphere.
+  REQUIRE(run.info.masses.size() == 60);
+  CHECK(std::all_of(run.info.masses.begin(), run.info.masses.end(), [](float m) { return m == 1.0f; }));
+  CHECK(std::all_of(run.info.radii.begin(), run.info.radii.end(), [](float a) { return a == 0.5f; }));
   // 0, 0.25, ..., 2: the final state at t = 2 is that frame, not stored again.
   REQUIRE(run.frame_times.size() == 9);
   CHECK(run.frame_times[4] == 1.0);
@@ -185,15 +189,6 @@ TEST_CASE("run.h5 read back: the parameters render needs and the stored frames",
 }
 
 TEST_CASE("run.h5 stores each sphere's mass and diameter, and render reads them back", "[pictures]") {
-  // One species: sigma = m = 1 for every sphere.
-  Scene one = scene_from(kTiny, {"output.trajectory_every=1"});
-  one.out_dir = fresh_dir("h5-one-species");
-  run_scene(one);
-  const H5mdReader one_reader(one.out_dir / "run.h5");
-  const StoredRunInfo& plain = one_reader.run();
-  REQUIRE(plain.info.masses.size() == 60);
-  CHECK(std::all_of(plain.info.masses.begin(), plain.info.masses.end(), [](float m) { return m == 1.0f; }));
-  CHECK(std::all_of(plain.info.radii.begin(), plain.info.radii.end(), [](float a) { return a == 0.5f; }));
   // Two species: the file tells them apart without the scene (shaker render draws them so).
   Scene mix = scene_from(R"(
 [system]

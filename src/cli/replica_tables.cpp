@@ -23,15 +23,14 @@ std::vector<State> states(const std::vector<SweepRow>& rows) {
   std::vector<State> out;
   std::map<std::string, std::size_t> index;
   for (const auto& row : rows) {
-    const bool seeded = std::any_of(row.varied.begin(), row.varied.end(), [](const auto& kv) { return kv.first == kSeedKey; });
-    if (!seeded) continue;
+    const auto seed = std::find_if(row.varied.begin(), row.varied.end(), [](const auto& kv) { return kv.first == kSeedKey; });
+    if (seed == row.varied.end()) continue;
     std::string values;  // what the state's points share
     for (const auto& [key, value] : row.varied)
       if (key != kSeedKey) values += fmt::format("{}{}={}", values.empty() ? "" : ", ", key.substr(key.rfind('.') + 1), value);
     const auto [it, fresh] = index.emplace(values, out.size());
     if (fresh) {
       // Named as its points are, less their seed ("run10" for "run10,seed=3"), else by its values.
-      const auto seed = std::find_if(row.varied.begin(), row.varied.end(), [](const auto& kv) { return kv.first == kSeedKey; });
       const std::string suffix = ",seed=" + seed->second;
       const bool labelled = row.label.size() > suffix.size() && row.label.ends_with(suffix);
       out.push_back({labelled ? row.label.substr(0, row.label.size() - suffix.size()) : values.empty() ? "all" : values, {}});
